@@ -16,22 +16,30 @@ For each case:
   amplitude), its branch kind, fold amplitude and wall time, and the whole branch (for the
   diagnosis);
 - the hybrid: that fold refined by short runs (:func:`refine_fold`);
-- the nonlinear reference: the lower of a ramp-down (continuation in time down the stable
-  branch of limit cycles, from an 8 mm mode-shaped start) and a bisection of runs from the same
-  8 mm start, both to 0.25 m/s. Both searches are bracketed around the quasilinear estimate
-  (ramp from 1.2 times it; bisection over 0.85-1.2 times it); every bracket end is a run that
-  was checked to hunt or to decay, and a bracket that does not hold the change is widened, so the
-  estimate only saves runs. The searches count a run that leaves the contact table (status
-  ``DIVERGED``) as hunting; where the lowest "hunting" run of a search is one (the large start
-  climbing the flange, not a cycle), that search is excluded from the reference and flagged
-  ``left_table``; where a search still finds sustained cycles below the other's result, the
-  reference is only bounded (``hunting_at_kmh``) and no error is given.
+- the nonlinear reference: the lowest of a ramp-down (continuation in time down the stable
+  branch of limit cycles, from an 8 mm mode-shaped start), a bisection of runs from the same
+  8 mm start, and a bisection of 60 s runs from a 0.15 mm start (1.5 times the hunting
+  threshold), all to 0.25 m/s: the lowest speed at which some start hunts. The small start is
+  there for the supercritical branches of low-conicity pairs (S1002 on 1:20 rails), whose cycles
+  grow slowly from the Hopf point: a large start decays towards the small cycle for longer than
+  a run and is judged decaying. A small-start run hunts when it is judged hunting, leaves the
+  table or ends above its start amplitude (it grew onto a larger cycle). The searches are
+  bracketed around the quasilinear estimate (ramp from 1.2 times it; bisections over 0.85-1.2
+  times it); every bracket end is a run that was checked to hunt or to decay, and a bracket that
+  does not hold the change is widened, so the estimate only saves runs. The searches count a run
+  that leaves the contact table (status ``DIVERGED``) as hunting; where the lowest "hunting"
+  run of a search is one (the large start climbing the flange, not a cycle), that search is
+  excluded from the reference and flagged ``left_table``; where a search still finds sustained
+  cycles below the others' result, the reference is only bounded (``hunting_at_kmh``) and no
+  error is given.
 
 Prints the table, writes ``bench/results/validation_real.json`` and ``.csv`` and the figure
 ``docs/figures/validation_real_errors.png``.
 
 Run: ``PYTHONPATH=src .venv/bin/python bench/validation_real.py [--cases 1,2,...]
-[--workers N] [--executor local|serial|dask://HOST:PORT]`` (about 20 min on 2 cores).
+[--workers N] [--executor local|serial|dask://HOST:PORT] [--nonlinear-from STEM]`` (about 40
+min on 2 cores; with ``--nonlinear-from validation_real`` the saved references are reused and
+only linear, quasilinear and hybrid are recomputed, a few minutes).
 Needs ``worn_high_mileage.prw`` (``RAILSTAB_WORN_PROFILE`` or the reference folder).
 
 References
@@ -66,7 +74,15 @@ WORN = Path(os.environ.get("RAILSTAB_WORN_PROFILE",
 KMH = 3.6
 #: the large start of both nonlinear searches [m] (beyond flange contact of S1002/60E1)
 START_M = 0.008
-#: speed tolerance of both nonlinear searches [m/s]
+#: the small start of the third search [m] (1.5 times the hunting threshold) and the length of
+#: its runs [s]: where cycles grow slowly from the Hopf point (a supercritical branch on a
+#: low-conicity pair), a large start decays towards the small cycle for longer than a run and
+#: is judged decaying; a small start shows the growth
+SMALL_START_M = 0.00015
+SMALL_START_S = 60.0
+#: the three searches; the reference is the lowest speed at which any of them hunts
+SEARCHES = ("ramp", "bisection", "small_start")
+#: speed tolerance of the nonlinear searches [m/s]
 NL_TOL = 0.25
 #: lowest speed either search goes down to [m/s] (36 km/h)
 V_FLOOR = 10.0
@@ -136,26 +152,12 @@ def _brief(rec: dict[str, Any]) -> dict[str, Any]:
                                     "frequency_hz", "start")}
 
 
-def _nonlinear(model, guess: float, v_lin: float | None) -> dict[str, Any]:
-    """Ramp-down and bisection from the large start; each widened until it brackets."""
-    from railstab.analysis.nonlinear import Perturbation, search
-    from railstab.analysis.nonlinear.runs import RunOptions
+def _bisection(model, guess: float, pert, opts) -> tuple[Any, dict[str, Any]]:
+    """A bisection of runs from ``pert`` around ``guess`` [m/s] (0.85-1.2 times it), its
+    bracket widened until it holds the change (down to ``V_FLOOR``)."""
+    from railstab.analysis.nonlinear import search
     from railstab.numerics.executors import SerialExecutor
 
-    pert = Perturbation(amplitude=START_M, shape="mode")
-    opts = RunOptions()
-    out: dict[str, Any] = {}
-    t = time.perf_counter()
-    v_start = 1.2 * guess
-    for _ in range(3):
-        r = search.ramp(model, v_start=v_start, v_stop=0.4 * guess, perturbation=pert,
-                        tol=NL_TOL, step=0.03 * v_start, options=opts)
-        if r.critical_speed_ms is not None or "still hunting" in r.message:
-            break
-        v_start *= 1.25  # the first run did not hunt: start higher
-    out["ramp"] = {"speed_ms": r.critical_speed_ms, "bracket_ms": r.bracket_ms,
-                   "runs": len(r.runs), "message": r.message, "converged": r.converged,
-                   "amplitude_m": r.amplitude_m, "wall_s": time.perf_counter() - t}
     t = time.perf_counter()
     lo, hi = 0.85 * guess, 1.2 * guess
     n_runs = 0
@@ -172,26 +174,96 @@ def _nonlinear(model, guess: float, v_lin: float | None) -> dict[str, Any]:
             lo, hi = max(V_FLOOR, 0.5 * lo), lo  # hunting at lo: look below it
         else:
             lo, hi = hi, 1.25 * hi
-    out["bisection"] = {"speed_ms": b.critical_speed_ms, "bracket_ms": b.bracket_ms,
-                        "runs": n_runs, "message": b.message, "converged": b.converged,
-                        "amplitude_m": b.amplitude_m, "wall_s": time.perf_counter() - t}
-    for key, res in (("ramp", r), ("bisection", b)):
-        out[key]["run_records"] = [_brief(rec) for rec in res.runs]
+    return b, {"speed_ms": b.critical_speed_ms, "bracket_ms": b.bracket_ms, "runs": n_runs,
+               "message": b.message, "converged": b.converged, "amplitude_m": b.amplitude_m,
+               "wall_s": time.perf_counter() - t}
+
+
+def _small_start(model, guess: float) -> tuple[list[dict[str, Any]], dict[str, Any]]:
+    """The bisection from the small start: a run hunts when it is judged hunting, leaves the
+    contact table, or ends above its start amplitude (it grew through it: a run that grew
+    onto a large cycle and still settles on it from above is judged "decaying" by the
+    criterion, which reads the trend of its last half only)."""
+    from railstab.analysis.nonlinear import Perturbation
+    from railstab.analysis.nonlinear.runs import RunOptions, run_point
+
+    pert = Perturbation(amplitude=SMALL_START_M, shape="mode")
+    opts = RunOptions(duration=SMALL_START_S)
+    runs: list[dict[str, Any]] = []
+    t = time.perf_counter()
+
+    def hunts(v: float) -> bool:
+        rec, _ = run_point(model, v, pert, opts)
+        rec["hunting"] = bool(rec["hunting"] or rec["status"] != "OK"
+                              or (rec["amplitude_m"] or 0.0) > SMALL_START_M)
+        runs.append(rec)
+        return rec["hunting"]
+
+    lo, hi = 0.85 * guess, 1.2 * guess
+    message = ""
+    for _ in range(4):
+        if not hunts(hi):
+            lo, hi = hi, 1.25 * hi
+            continue
+        if hunts(lo):
+            if lo <= V_FLOOR:
+                message = f"already hunting at {lo:.4g} m/s"
+                break
+            lo, hi = max(V_FLOOR, 0.5 * lo), lo
+            continue
+        break
+    else:
+        message = "no bracket found"
+    bracket = None
+    if not message:
+        while hi - lo > 2.0 * NL_TOL:
+            mid = 0.5 * (lo + hi)
+            lo, hi = (lo, mid) if hunts(mid) else (mid, hi)
+        bracket = [lo, hi]
+        message = f"bisection: decaying at {lo:.4g} m/s, hunting at {hi:.4g} m/s"
+    return runs, {"speed_ms": None if bracket is None else hi, "bracket_ms": bracket,
+                  "runs": len(runs), "message": message, "converged": bracket is not None,
+                  "amplitude_m": None, "start_m": SMALL_START_M, "duration_s": SMALL_START_S,
+                  "wall_s": time.perf_counter() - t}
+
+
+def _nonlinear(model, guess: float, v_lin: float | None) -> dict[str, Any]:
+    """Ramp-down and bisection from the large start, bisection from the small one; each
+    widened until it brackets."""
+    from railstab.analysis.nonlinear import Perturbation, search
+    from railstab.analysis.nonlinear.runs import RunOptions
+
+    pert = Perturbation(amplitude=START_M, shape="mode")
+    opts = RunOptions()
+    out: dict[str, Any] = {}
+    t = time.perf_counter()
+    v_start = 1.2 * guess
+    for _ in range(3):
+        r = search.ramp(model, v_start=v_start, v_stop=0.4 * guess, perturbation=pert,
+                        tol=NL_TOL, step=0.03 * v_start, options=opts)
+        if r.critical_speed_ms is not None or "still hunting" in r.message:
+            break
+        v_start *= 1.25  # the first run did not hunt: start higher
+    out["ramp"] = {"speed_ms": r.critical_speed_ms, "bracket_ms": r.bracket_ms,
+                   "runs": len(r.runs), "message": r.message, "converged": r.converged,
+                   "amplitude_m": r.amplitude_m, "wall_s": time.perf_counter() - t}
+    b, out["bisection"] = _bisection(model, guess, pert, opts)
+    small, out["small_start"] = _small_start(model, guess)
+    for key, runs in (("ramp", r.runs), ("bisection", b.runs), ("small_start", small)):
+        out[key]["run_records"] = [_brief(rec) for rec in runs]
         # a hunting verdict at the bracket's low end that rests on a run which left the
         # contact table (status DIVERGED: flange climb from the large start, not a cycle)
-        low = [rec for rec in res.runs if rec["hunting"]]
+        low = [rec for rec in runs if rec["hunting"]]
         low = min(low, key=lambda rec: rec["speed_ms"]) if low else None
         out[key]["left_table"] = bool(low is not None and low["status"] != "OK")
         if out[key]["left_table"]:
             out[key]["speed_ms"] = None
-    speeds = [x for x in (out["ramp"]["speed_ms"], out["bisection"]["speed_ms"])
-              if x is not None]
-    out["reference_ms"] = min(speeds) if speeds else None
-    out["reference_search"] = None if not speeds else (
-        "ramp" if out["ramp"]["speed_ms"] == out["reference_ms"] else "bisection")
+    found = {key: out[key]["speed_ms"] for key in SEARCHES if out[key]["speed_ms"] is not None}
+    out["reference_ms"] = min(found.values()) if found else None
+    out["reference_search"] = (min(found, key=found.get) if found else None)
     # a search that found hunting below the other's result without bracketing it (still
     # hunting at its lowest speed): the reference is only bounded from above
-    hunting = [rec["speed_ms"] for rec in (*r.runs, *b.runs)
+    hunting = [rec["speed_ms"] for rec in (*r.runs, *b.runs, *small)
                if rec["hunting"] and rec["status"] == "OK"]
     low = min(hunting) if hunting else None
     out["lowest_hunting_ms"] = low
@@ -201,7 +273,7 @@ def _nonlinear(model, guess: float, v_lin: float | None) -> dict[str, Any]:
     return out
 
 
-def run_case(task: tuple[int, tuple, str, bool]) -> dict[str, Any]:
+def run_case(task: tuple[int, tuple, str, Any]) -> dict[str, Any]:
     """All methods on one case (in a worker); never raises."""
     from railstab.analysis.linear import critical_speed
     from railstab.analysis.quasilinear import quasilinear_critical_speed, refine_fold
@@ -243,8 +315,12 @@ def run_case(task: tuple[int, tuple, str, bool]) -> dict[str, Any]:
         if nonlinear:
             guess = q.critical_speed_ms or lin.critical_speed_ms
             t = time.perf_counter()
-            nl = _nonlinear(model, guess, lin.critical_speed_ms)
-            row["nonlinear_s"] = time.perf_counter() - t
+            if isinstance(nonlinear, dict):  # the reference of a saved run (--nonlinear-from)
+                nl, row["nonlinear_reused"] = nonlinear["nonlinear"], True
+                row["nonlinear_s"] = nonlinear.get("nonlinear_s")
+            else:
+                nl = _nonlinear(model, guess, lin.critical_speed_ms)
+                row["nonlinear_s"] = time.perf_counter() - t
             row["ramp_kmh"] = _kmh(nl["ramp"]["speed_ms"])
             row["bisection_kmh"] = _kmh(nl["bisection"]["speed_ms"])
             row["reference_kmh"] = _kmh(nl["reference_ms"])
@@ -401,6 +477,10 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     ap.add_argument("--output", default="validation_real", help="stem in bench/results")
     ap.add_argument("--merge", action="store_true",
                     help="replace the --cases rows in the saved JSON/CSV (re-run a few cases)")
+    ap.add_argument("--nonlinear-from", metavar="STEM",
+                    help="take each case's nonlinear reference from a saved run (same case "
+                         "and overrides) and recompute linear, QL and hybrid: the reference "
+                         "does not depend on them (the QL estimate only centres its brackets)")
     ap.add_argument("--report", action="store_true",
                     help="print the Markdown table and redraw the figure from the saved JSON")
     args = ap.parse_args(argv)
@@ -414,7 +494,14 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
         sys.exit(f"worn profile not found: {WORN} (set RAILSTAB_WORN_PROFILE)")
     chosen = (list(range(1, len(CASES) + 1)) if not args.cases
               else [int(c) for c in args.cases.split(",")])
-    tasks = [(i, CASES[i - 1], str(WORN), not args.no_nonlinear) for i in chosen]
+    saved: dict[int, Any] = {}
+    if args.nonlinear_from:
+        saved = {r["case"]: r for r in json.loads(
+            (RESULTS / f"{args.nonlinear_from}.json").read_text())["cases"]
+            if r.get("nonlinear") is not None and r["overrides"] == overrides(
+                CASES[r["case"] - 1])}
+    tasks = [(i, CASES[i - 1], str(WORN), saved.get(i, not args.no_nonlinear))
+             for i in chosen]
     rows: list[dict[str, Any]] = []
     t0 = time.perf_counter()
     _warm()

@@ -163,6 +163,45 @@ def test_saturation_lowers_the_equivalent_creep_coefficients():
     assert c_large < 0.9 * c_small
 
 
+def test_rival_mode_is_the_least_stable_other_wheelset_mode():
+    # the restart after a lost mode (fold search): checked against an independent solution of
+    # the equivalent model's quadratic eigenproblem (scipy's generalised solver on the
+    # companion pencil, not the first-order matrix the method uses)
+    from scipy.linalg import eig
+
+    from railstab.analysis.linear.modes import HUNTING_ENERGY_SHARE
+    from railstab.analysis.quasilinear.balance import Balance
+    from railstab.analysis.quasilinear.iteration import rival_mode
+
+    model = railstab.load("coach")
+    point = quasilinear_point(model, 60.0, 2e-3)
+    assert point.converged
+    balance = Balance(model)
+    rival = rival_mode(balance, point.state)
+    assert rival is not None
+    m, n = model.mass, model.n_dof
+    c = model.damping + point.state.damping
+    k = model.stiffness + point.state.stiffness
+    a = np.block([[np.zeros((n, n)), np.eye(n)], [-k, -c]])
+    b = np.block([[np.eye(n), np.zeros((n, n))], [np.zeros((n, n)), m]])
+    lam, vec = eig(a, b)
+    ws = [i for w in model.wheelsets for i in (w.i_y, w.i_psi)]
+    diag = np.diag(m)
+    candidates = []
+    for j in np.flatnonzero(lam.imag > 1e-6 * np.abs(lam)):
+        q = vec[:n, j]
+        energy = diag * np.abs(q) ** 2
+        if energy[ws].sum() >= HUNTING_ENERGY_SHARE * energy.sum():
+            candidates.append(lam[j])
+    followed = min(candidates, key=lambda x: abs(x - point.state.eigenvalue))
+    assert abs(rival.eigenvalue - followed) > 1e-3 * abs(followed)
+    assert min(abs(rival.eigenvalue - x) for x in candidates) < 1e-6 * abs(rival.eigenvalue)
+    zeta = sorted(-x.real / abs(x) for x in candidates if abs(x - followed) > 1e-9 * abs(x))
+    # the least stable other candidate (here also near-kinematic, the method's preference)
+    assert -rival.eigenvalue.real / abs(rival.eigenvalue) == pytest.approx(zeta[0], abs=1e-9)
+    assert rival.motion.amplitudes.shape == (len(balance.harmonics), n)
+
+
 def test_non_convergence_is_reported():
     model = railstab.load("coach")
     p = quasilinear_point(model, 60.0, 1e-3, max_iter=2)

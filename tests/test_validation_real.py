@@ -3,9 +3,10 @@
 
 Target (issue 12, after the seed paper's own accuracy claim): the automatic quasilinear critical
 speed within 2 % of the nonlinear critical speed. The reference is computed here, by the
-matrix's own definition: the lower of a ramp-down (continuation down the stable branch of limit
-cycles) and a bisection of runs, both from an 8 mm mode-shaped start and to 0.25 m/s (0.4-0.5 %
-of these speeds, inside the 2 % band). Needs the worn wheel file; skips cleanly without it.
+matrix's own definition: the lowest of a ramp-down (continuation down the stable branch of limit
+cycles) and a bisection of runs, both from an 8 mm mode-shaped start, and a bisection of 60 s
+runs from a 0.15 mm start, all to 0.25 m/s (0.4-0.5 % of these speeds, inside the 2 % band).
+Needs the worn wheel file; skips cleanly without it.
 """
 
 import importlib.util
@@ -19,6 +20,8 @@ BENCH = Path(__file__).resolve().parents[1] / "bench" / "validation_real.py"
 #: matrix cases run here (numbers of bench/validation_real.py's CASES): see the docstrings
 SUBSET = {
     1: "coach, new S1002 on 60E1 1:40, raw rigid table (issue 12: -9.3 % before)",
+    8: "coach, wear 2/3 on 60E1 1:20, 1432 mm, elastic: the carbody-bogie mode and the bogie "
+       "hunting mode change roles along the branch (+24 % before the rival-mode restart)",
     14: "bogie6, new S1002, elastic contact (supercritical branch)",
     15: "bogie6, the worn wheel, elastic contact, mu 0.2 (fold near the flange)",
     17: "bogie6, wear state 2/3, elastic, gauge 1437 mm",

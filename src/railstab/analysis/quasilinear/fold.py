@@ -27,8 +27,8 @@ import numpy as np
 
 from ...vehicle.model import VehicleModel
 from ..criterion import HUNTING_AMPLITUDE
-from .balance import Balance
-from .iteration import ABOVE_CEILING, State
+from .balance import Balance, Motion
+from .iteration import ABOVE_CEILING, State, rival_mode
 from .point import QuasilinearPoint, solve_amplitude
 
 #: points of the coarse grid of amplitudes (without a flange)
@@ -65,6 +65,14 @@ COARSE_MAX_ITER = 30
 #: caller's tolerance): 1e-4 moves a node's speed by ~1e-4 relative, far below the spacing of
 #: the nodes' speeds that the search compares
 COARSE_TOL = 1e-4
+#: a coarse node also counts as converged when its speed and frequency have settled to this
+#: relative spread while the cycle's shape still moves (near-degenerate bogie modes; see
+#: :func:`~railstab.analysis.quasilinear.iteration.iterate`); the fold is polished after
+COARSE_SPEED_TOL = 1e-3
+#: largest factor by which the secant predictor moves the speed and frequency of a start
+PREDICTOR_STEP = 1.3
+#: restarts on a rival mode after a failed iteration (:func:`~.iteration.rival_mode`)
+RIVAL_RESTARTS = 2
 
 
 def amplitude_range(model: VehicleModel) -> tuple[float, float, float | None]:
@@ -143,18 +151,47 @@ def fold_search(model: VehicleModel, balance: Balance, start: State, a_min: floa
     planned = grid.size + REFINE_STEPS
     state = start
 
-    def solve(a: float, st: State, coarse: bool = False,
-              ceiling: float | None = None) -> QuasilinearPoint:
-        p = solve_amplitude(model, balance, a, st, reference=reference,
-                            tol=max(tol, COARSE_TOL) if coarse else tol,
-                            max_iter=min(max_iter, COARSE_MAX_ITER) if coarse else max_iter,
-                            speed_bounds=bounds, speed_ceiling=ceiling)
+    def solve(a: float, st: State, coarse: bool = False, ceiling: float | None = None,
+              restarts: bool = False) -> QuasilinearPoint:
+        def one(s: State) -> QuasilinearPoint:
+            return solve_amplitude(model, balance, a, s, reference=reference,
+                                   tol=max(tol, COARSE_TOL) if coarse else tol,
+                                   max_iter=min(max_iter, COARSE_MAX_ITER) if coarse
+                                   else max_iter, speed_bounds=bounds, speed_ceiling=ceiling,
+                                   speed_tol=COARSE_SPEED_TOL if coarse else None)
+
+        p = one(st)
+        if restarts and not p.converged and not p.message.startswith(ABOVE_CEILING):
+            p = restart(a, st, p, one)
         if ceiling is not None and p.message.startswith(ABOVE_CEILING):
             out.skipped += 1
         else:
             out.points.append(p)
         if progress is not None:
             progress(len(out.points), max(planned, len(out.points)))
+        return p
+
+    def restart(a: float, st: State, p: QuasilinearPoint,
+                one: Callable[[State], QuasilinearPoint]) -> QuasilinearPoint:
+        """A node whose iteration failed: again from the Taylor mode, then (below the
+        flange) from the least stable other mode of the last equivalent model, where two
+        modes change roles as the equivalent conicity grows with the amplitude; a rival's
+        point is taken only where it lies below every point found so far (the search is for
+        the lowest speed)."""
+        if st is not start and p.iterations < min(max_iter, COARSE_MAX_ITER):
+            p = one(start)
+        last = p
+        below_flange = clearance is None or a < clearance * (1.0 - 1e-9)
+        for _ in range(RIVAL_RESTARTS if below_flange else 0):
+            if p.converged or last.state is None or last.message.startswith(ABOVE_CEILING):
+                break
+            rival = rival_mode(balance, last.state)
+            if rival is None:
+                break
+            last = one(rival)
+            found = [q.speed for q in out.points if _ok(q, bounds)]
+            if _ok(last, bounds) and (not found or last.speed < min(found)):
+                p = last
         return p
 
     def polish(p: QuasilinearPoint) -> QuasilinearPoint:
@@ -165,16 +202,34 @@ def fold_search(model: VehicleModel, balance: Balance, start: State, a_min: floa
         return q if _ok(q, bounds) else p
 
     coarse: list[QuasilinearPoint] = []
+
+    def predicted(a: float, last: State) -> State:
+        """The start at node ``a``: the last converged cycle with its speed and frequency
+        extrapolated linearly in log A from the last two converged nodes (a secant
+        predictor, Seydel 2010 ch. 4), the speed kept within PREDICTOR_STEP of the last."""
+        conv = [q for q in coarse if q.converged and q.state is not None]
+        if len(conv) < 2 or last is not conv[-1].state:
+            return last
+        p1, p2 = conv[-2], conv[-1]
+        x1, x2 = math.log(p1.amplitude), math.log(p2.amplitude)
+        if x2 - x1 <= 0.0:
+            return last
+        t = (math.log(a) - x2) / (x2 - x1)
+        m1, m2 = p1.state.motion, p2.state.motion
+        v = min(max(m2.speed + t * (m2.speed - m1.speed), m2.speed / PREDICTOR_STEP),
+                m2.speed * PREDICTOR_STEP)
+        w = min(max(m2.omega + t * (m2.omega - m1.omega), m2.omega / PREDICTOR_STEP),
+                m2.omega * PREDICTOR_STEP)
+        return State(Motion(m2.harmonics, m2.amplitudes, w, v), complex(0.0, w))
+
     for a in grid:
         found = [q.speed for q in coarse if _ok(q, bounds)]
         ceiling = (CEILING_FACTOR * min(found) if found and clearance is not None
                    and a > clearance * (1.0 + 1e-9) else None)
-        p = solve(float(a), state, coarse=True, ceiling=ceiling)
+        p = solve(float(a), predicted(float(a), state), coarse=True, ceiling=ceiling,
+                  restarts=True)
         if p.message.startswith(ABOVE_CEILING):
             continue
-        if not p.converged and state is not start and p.iterations < min(max_iter,
-                                                                         COARSE_MAX_ITER):
-            p = solve(float(a), start, coarse=True)  # lost: try again from the Taylor mode
         coarse.append(p)
         if p.converged:
             state = p.state

@@ -31,6 +31,8 @@ from .hopf import EigenPair, newton_pair
 #: relative size of the fixed-point residual that counts as converged
 DEFAULT_TOL = 1e-5
 DEFAULT_MAX_ITER = 60
+#: steps over which ``speed_tol`` is checked
+SPEED_WINDOW = 4
 #: Anderson memory (number of previous steps mixed)
 ANDERSON_MEMORY = 4
 
@@ -59,12 +61,27 @@ class Outcome:
     message: str = ""
 
 
-def scale_to(balance: Balance, q: np.ndarray, amplitude: float, reference: int | None
-             ) -> tuple[np.ndarray, int, complex]:
+#: the wheelset of largest lateral amplitude is re-chosen as the reference only when it exceeds
+#: the current one by this factor: the leading wheelsets of two bogies hunting alike have
+#: nearly equal amplitudes, and a flip between them would shift the phase origin of the whole
+#: cycle from one step to the next
+REFERENCE_HYSTERESIS = 1.05
+
+
+def scale_to(balance: Balance, q: np.ndarray, amplitude: float, reference: int | None,
+             current: int | None = None) -> tuple[np.ndarray, int, complex]:
     """The shape q scaled so that the reference wheelset's lateral amplitude is ``amplitude``
-    with zero phase; returns (q, reference index, the complex factor applied)."""
+    with zero phase; returns (q, reference index, the complex factor applied). Without a
+    fixed ``reference``, the wheelset of largest lateral amplitude, the ``current`` one kept
+    unless another exceeds it by :data:`REFERENCE_HYSTERESIS`."""
     iy = balance.lateral
-    j = int(np.argmax(np.abs(q[iy]))) if reference is None else reference
+    if reference is None:
+        mag = np.abs(q[iy])
+        j = int(np.argmax(mag))
+        if current is not None and mag[j] <= REFERENCE_HYSTERESIS * mag[current]:
+            j = current
+    else:
+        j = reference
     ref = q[iy[j]]
     factor = amplitude / ref
     return q * factor, j, factor
@@ -77,17 +94,25 @@ ABOVE_CEILING = "above the speed ceiling of the search"
 def iterate(balance: Balance, start: State, amplitude: float, *, free_speed: bool,
             reference: int | None = None, tol: float = DEFAULT_TOL,
             max_iter: int = DEFAULT_MAX_ITER, speed_bounds: tuple[float, float] | None = None,
-            speed_ceiling: float | None = None) -> Outcome:
+            speed_ceiling: float | None = None, speed_tol: float | None = None) -> Outcome:
     """Iterate to the self-consistent cycle of amplitude A (see the module docstring). On the
     boundary, ``speed_ceiling`` [m/s] stops the iteration (not converged, the message starts
     with :data:`ABOVE_CEILING`) once the speed lies above it for two iterations in a row: a
-    search that only needs to know the cycle is faster than that skips the rest."""
+    search that only needs to know the cycle is faster than that skips the rest.
+
+    ``speed_tol`` (on the boundary): the iteration also ends, converged, when the speed and
+    the frequency of the last :data:`SPEED_WINDOW` steps agree within this relative spread
+    while the cycle's shape still moves: two bogies hunting alike have near-degenerate modes,
+    any mix of which is nearly a mode, so the share of the rear bogie wanders from step to
+    step while the critical speed, insensitive to it for the same reason, is settled. The
+    message says so and gives the shape's residual."""
     h = len(balance.harmonics)
     n = balance.n
     motion = start.motion
     lam = complex(start.eigenvalue)
     q = motion.amplitudes.copy()
-    q0, _, factor = scale_to(balance, q[0], amplitude, reference)
+    q0, ref_j, factor = scale_to(balance, q[0], amplitude, reference)
+    sticky = {"j": ref_j}
     q = rotate(q, factor, balance.harmonics)
     q[0] = q0
     motion = Motion(motion.harmonics, q, motion.omega, motion.speed)
@@ -126,7 +151,8 @@ def iterate(balance: Balance, start: State, amplitude: float, *, free_speed: boo
         if not pair.converged:
             raise _Failure("the hunting mode of the equivalent model was lost (Newton's "
                            "method did not converge)")
-        q1, _, _ = scale_to(balance, pair.vector, amplitude, reference)
+        q1, sticky["j"], _ = scale_to(balance, pair.vector, amplitude, reference,
+                                      sticky["j"])
         amps = m2.amplitudes.copy()
         # keep the higher harmonics in the phase of the new fundamental
         phase = np.angle(np.vdot(m2.amplitudes[0], q1))
@@ -162,6 +188,18 @@ def iterate(balance: Balance, start: State, amplitude: float, *, free_speed: boo
             z = gz
             converged = True
             break
+        if speed_tol is not None and free_speed and len(history) >= SPEED_WINDOW:
+            last = history[-SPEED_WINDOW:]
+            v = [hh["speed_ms"] for hh in last]
+            w = [hh["frequency_hz"] for hh in last]
+            if (max(v) - min(v) <= speed_tol * min(v)
+                    and max(w) - min(w) <= speed_tol * min(w)):
+                z = gz
+                converged = True
+                message = (f"converged in speed and frequency (spread below {speed_tol:.1g} "
+                           f"over {SPEED_WINDOW} steps; the cycle's shape residual {res:.2g}: "
+                           f"near-degenerate modes)")
+                break
         if speed_ceiling is not None and free_speed and it >= 2 and min(
                 m2.speed, history[-2]["speed_ms"]) > speed_ceiling:
             message = f"{ABOVE_CEILING} ({m2.speed:.4g} > {speed_ceiling:.4g} m/s)"
@@ -221,6 +259,49 @@ def full_pair(balance: Balance, k_eq: np.ndarray, c_eq: np.ndarray, c_v: np.ndar
     return newton_pair(balance.mass, balance.damping + c_eq - c_v, c_v, balance.stiffness + k_eq,
                        q[:, j], complex(lam[j]), speed, speed, free_speed=free_speed,
                        max_steps=30)
+
+
+def rival_mode(balance: Balance, state: State) -> State | None:
+    """The start of an iteration on the least stable *other* mode of ``state``'s equivalent
+    model (first harmonic only), or None when it has none.
+
+    The restart after an iteration that lost the mode it followed. On a low-conicity vehicle
+    the mode that loses stability at small amplitude (a carbody-bogie mode near 2 Hz) and the
+    bogie hunting mode (4-5 Hz) change roles as the equivalent conicity grows with the
+    amplitude; the continuation of the first then breaks down where the second takes over, and
+    the second's branch — the lower one there — is reached from the least stable other mode of
+    the last equivalent model. Candidates: the oscillatory modes of ``state``'s equivalent
+    matrices at its speed other than the one followed (the eigenvalue nearest
+    ``state.eigenvalue``) in which the wheelsets carry at least
+    :data:`~railstab.analysis.linear.modes.HUNTING_ENERGY_SHARE` of the kinetic energy, and of
+    those, where any is, the near-kinematic ones (as for the Taylor model's hunting mode,
+    :func:`~railstab.analysis.linear.modes.hunting_mode_of`); the one of lowest damping ratio
+    is returned.
+    """
+    from ..linear.modes import HUNTING_ENERGY_SHARE, KINEMATIC_LIMIT, first_order_matrix, modes_of
+
+    if state.stiffness is None or state.damping is None:
+        return None
+    n = balance.n
+    lam, vec = np.linalg.eig(first_order_matrix(balance.mass, balance.damping + state.damping,
+                                                balance.stiffness + state.stiffness))
+    keep = lam.imag > 1e-6 * np.abs(lam)
+    lam, vec = lam[keep], vec[:, keep]
+    if lam.size < 2:
+        return None
+    followed = int(np.argmin(np.abs(lam - state.eigenvalue)))
+    modes = modes_of(balance.model, lam, vec, state.motion.speed)
+    rivals = [(m, j) for j, m in enumerate(modes)
+              if j != followed and m.wheelset_energy >= HUNTING_ENERGY_SHARE]
+    kinematic = [r for r in rivals if r[0].kinematic_residual < KINEMATIC_LIMIT]
+    rivals = kinematic or rivals
+    if not rivals:
+        return None
+    mode, j = min(rivals, key=lambda r: r[0].damping_ratio)
+    amps = np.zeros((len(balance.harmonics), n), dtype=complex)
+    amps[0] = vec[:n, j]
+    return State(Motion(balance.harmonics, amps, abs(mode.eigenvalue.imag), state.motion.speed),
+                 complex(mode.eigenvalue))
 
 
 def rotate(amps: np.ndarray, factor: complex, harmonics: tuple[int, ...]) -> np.ndarray:

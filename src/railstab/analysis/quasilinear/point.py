@@ -255,12 +255,14 @@ def solve_amplitude(model: VehicleModel, balance: Balance, amplitude: float, sta
                     reference: int | None = None, tol: float = DEFAULT_TOL,
                     max_iter: int = DEFAULT_MAX_ITER,
                     speed_bounds: tuple[float, float] | None = None,
-                    speed_ceiling: float | None = None) -> QuasilinearPoint:
+                    speed_ceiling: float | None = None,
+                    speed_tol: float | None = None) -> QuasilinearPoint:
     """The quasilinear critical speed at ``amplitude`` [m]: the iteration on the stability
-    boundary from ``start`` (see the module docstring)."""
+    boundary from ``start`` (see the module docstring; ``speed_tol``: see
+    :func:`~railstab.analysis.quasilinear.iteration.iterate`)."""
     outcome = iterate(balance, start, amplitude, free_speed=True, reference=reference,
                       tol=tol, max_iter=max_iter, speed_bounds=speed_bounds,
-                      speed_ceiling=speed_ceiling)
+                      speed_ceiling=speed_ceiling, speed_tol=speed_tol)
     return make_point(model, balance, outcome, amplitude)
 
 
