@@ -24,8 +24,9 @@ For each case:
   grow slowly from the Hopf point: a large start decays towards the small cycle for longer than
   a run and is judged decaying. A small-start run hunts when it is judged hunting, leaves the
   table or ends above its start amplitude (it grew onto a larger cycle). The searches are
-  bracketed around the quasilinear estimate (ramp from 1.2 times it; bisections over 0.85-1.2
-  times it); every bracket end is a run that was checked to hunt or to decay, and a bracket that
+  bracketed around the quasilinear estimate (ramp from 1.2 times it, started 1.25 times higher
+  while its first run does not hunt or leaves the table; bisections over 0.85-1.2 times it);
+  every bracket end is a run that was checked to hunt or to decay, and a bracket that
   does not hold the change is widened, so the estimate only saves runs. The searches count a run
   that leaves the contact table (status ``DIVERGED``) as hunting; where the lowest "hunting"
   run of a search is one (the large start climbing the flange, not a cycle), that search is
@@ -80,6 +81,8 @@ START_M = 0.008
 #: is judged decaying; a small start shows the growth
 SMALL_START_M = 0.00015
 SMALL_START_S = 60.0
+#: starts of the ramp tried, each 1.25 times higher (from 1.2 times the quasilinear estimate)
+RAMP_TRIES = 6
 #: the three searches; the reference is the lowest speed at which any of them hunts
 SEARCHES = ("ramp", "bisection", "small_start")
 #: speed tolerance of the nonlinear searches [m/s]
@@ -238,12 +241,16 @@ def _nonlinear(model, guess: float, v_lin: float | None) -> dict[str, Any]:
     out: dict[str, Any] = {}
     t = time.perf_counter()
     v_start = 1.2 * guess
-    for _ in range(3):
+    for _ in range(RAMP_TRIES):
         r = search.ramp(model, v_start=v_start, v_stop=0.4 * guess, perturbation=pert,
                         tol=NL_TOL, step=0.03 * v_start, options=opts)
-        if r.critical_speed_ms is not None or "still hunting" in r.message:
+        first = r.runs[0] if r.runs else None
+        left = first is not None and first["status"] != "OK"
+        if not left and (r.critical_speed_ms is not None or "still hunting" in r.message):
             break
-        v_start *= 1.25  # the first run did not hunt: start higher
+        # the first run did not hunt, or the large start left the contact table there (at a
+        # low speed it climbs the flange instead of settling on a cycle): start higher
+        v_start *= 1.25
     out["ramp"] = {"speed_ms": r.critical_speed_ms, "bracket_ms": r.bracket_ms,
                    "runs": len(r.runs), "message": r.message, "converged": r.converged,
                    "amplitude_m": r.amplitude_m, "wall_s": time.perf_counter() - t}

@@ -51,7 +51,7 @@ AMPLITUDE_TOL = 0.05
 #: relative improvement of the speed at which the refinement stops
 SPEED_TOL = 1e-3
 #: largest number of refinement steps
-REFINE_STEPS = 5
+REFINE_STEPS = 8
 #: beyond the flange the continuation stops when two nodes in a row rise and the last lies this
 #: factor above the lowest speed so far (the flange only stiffens the branch further out)
 RISE_STOP = 1.2
