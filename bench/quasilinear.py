@@ -9,7 +9,7 @@ subcritical branch with its fold at 0.5 mm) and bogie6 at C = 6 mm (a fold on th
   bisection (tolerance 0.25 m/s, on the local process pool; its CPU time is its wall time times
   the workers), each after a warm-up call (compiled kernels loaded, contact table built);
 - the whole commands ``railstab critical coach --method quasilinear`` and ``--method linear``
-  (fresh processes, best of three).
+  (fresh processes, alternated, best of five).
 
 Targets (issue 12): on the coach the fold <= 0.1 s in-process and <= 15 x the linear critical
 speed; >= 30 x cheaper in CPU time than the nonlinear bisection; the whole quasilinear command
@@ -36,6 +36,8 @@ TARGETS = {"fold_s": 0.1, "fold_over_linear": 15.0, "nonlinear_cpu_over_fold": 3
 CASES = (("coach", "coach", []), ("coach_raw", "coach", ["contact.table_smoothing=0"]),
          ("bogie6_C6", "bogie6", ["contact.flange_clearance=0.006"]))
 REPEAT = 3
+#: alternated runs of each whole command
+COMMAND_REPEAT = 5
 
 
 def best(fn, repeat: int = REPEAT):
@@ -47,15 +49,17 @@ def best(fn, repeat: int = REPEAT):
     return min(times), out
 
 
-def command_time(*args: str) -> float:
-    """Best wall time [s] of a fresh ``railstab`` process."""
-    cmd = [sys.executable, "-m", "railstab.cli", *args]
-    times = []
-    for _ in range(REPEAT):
-        t0 = time.perf_counter()
-        subprocess.run(cmd, check=True, capture_output=True, env=os.environ.copy())
-        times.append(time.perf_counter() - t0)
-    return min(times)
+def command_times(*commands: tuple[str, ...]) -> list[float]:
+    """Best wall time [s] of fresh ``railstab`` processes, one per command, the commands
+    alternated ``COMMAND_REPEAT`` times (so that a change of the machine's load meets all)."""
+    best_times = [float("inf")] * len(commands)
+    for _ in range(COMMAND_REPEAT):
+        for i, args in enumerate(commands):
+            cmd = [sys.executable, "-m", "railstab.cli", *args]
+            t0 = time.perf_counter()
+            subprocess.run(cmd, check=True, capture_output=True, env=os.environ.copy())
+            best_times[i] = min(best_times[i], time.perf_counter() - t0)
+    return best_times
 
 
 def main() -> dict:
@@ -91,8 +95,8 @@ def main() -> dict:
               f"{fmt(ql.critical_speed_kmh):>7} {t_ql:7.3f}s ({ql.evaluations:2d} pts) "
               f"{fmt(nl.critical_speed_kmh):>7} {t_nl:8.2f}s {t_ql / t_lin:7.1f} "
               f"{t_nl * workers / t_ql:9.0f}")
-    t_cmd_lin = command_time("critical", "coach", "--method", "linear")
-    t_cmd_ql = command_time("critical", "coach", "--method", "quasilinear")
+    t_cmd_lin, t_cmd_ql = command_times(("critical", "coach", "--method", "linear"),
+                                        ("critical", "coach", "--method", "quasilinear"))
     out["command"] = {"linear_s": t_cmd_lin, "quasilinear_s": t_cmd_ql,
                       "ratio": t_cmd_ql / t_cmd_lin}
     print(f"whole command on the coach: linear {t_cmd_lin:.2f} s, quasilinear {t_cmd_ql:.2f} s, "

@@ -371,13 +371,20 @@ def summary(rows: list[dict[str, Any]]) -> dict[str, Any]:
     return out
 
 
+def _small_kmh(r: dict[str, Any]) -> float | None:
+    """The small-start bisection's critical speed of a row [km/h] (None when absent)."""
+    small = (r.get("nonlinear") or {}).get("small_start") or {}
+    return _kmh(small.get("speed_ms"))
+
+
 def _f(x: float | None, fmt: str) -> str:
     return "—" if x is None else format(x, fmt)
 
 
 def print_table(rows: list[dict[str, Any]]) -> None:
     print(f"{'#':>2} {'case':<38} {'lin':>6} {'QL':>6} {'kind':<5} {'A mm':>5} {'QL s':>5} "
-          f"{'hyb':>6} {'ramp':>6} {'bis':>6} {'ref':>6} {'e_lin':>6} {'e_QL':>6} {'e_hyb':>6}")
+          f"{'hyb':>6} {'ramp':>6} {'bis':>6} {'small':>6} {'ref':>6} {'e_lin':>6} {'e_QL':>6} "
+          f"{'e_hyb':>6}")
     for r in rows:
         if "error" in r:
             print(f"{r['case']:>2} {r['label']:<38} ERROR {r['error']}")
@@ -386,8 +393,8 @@ def print_table(rows: list[dict[str, Any]]) -> None:
               f"{_f(r.get('quasilinear_kmh'), '6.1f')} {(r.get('branch_kind') or '-')[:5]:<5} "
               f"{_f(r.get('fold_amplitude_mm'), '5.2f')} {_f(r.get('quasilinear_s'), '5.2f')} "
               f"{_f(r.get('hybrid_kmh'), '6.1f')} {_f(r.get('ramp_kmh'), '6.1f')} "
-              f"{_f(r.get('bisection_kmh'), '6.1f')} {_f(r.get('reference_kmh'), '6.1f')} "
-              f"{_f(r.get('linear_error_pct'), '+6.1f')} "
+              f"{_f(r.get('bisection_kmh'), '6.1f')} {_f(_small_kmh(r), '6.1f')} "
+              f"{_f(r.get('reference_kmh'), '6.1f')} {_f(r.get('linear_error_pct'), '+6.1f')} "
               f"{_f(r.get('quasilinear_error_pct'), '+6.2f')} "
               f"{_f(r.get('hybrid_error_pct'), '+6.2f')}", flush=True)
 
@@ -398,8 +405,9 @@ def markdown(rows: list[dict[str, Any]]) -> str:
         return "—" if x is None else f"{x:+.1f} %".replace("-", "−")
 
     out = ["| # | vehicle | wheel | rail | gauge | μ | contact | linear | pure QL (kind, A) | "
-           "QL time | hybrid | ramp | bisection | reference | linear err | QL err | hybrid err |",
-           "|" + "---|" * 17]
+           "QL time | hybrid | ramp | bisection | small start | reference | linear err | QL err | "
+           "hybrid err |",
+           "|" + "---|" * 18]
     for r in rows:
         if "error" in r:
             out.append(f"| {r['case']} | {r['label']} | error: {r['error']} |")
@@ -420,7 +428,8 @@ def markdown(rows: list[dict[str, Any]]) -> str:
             f"{r['gauge_mm']:.0f} | {r['mu']:g} | {r['contact']} | "
             f"{_f(r.get('linear_kmh'), '.1f')} | {ql} | {_f(r.get('quasilinear_s'), '.2f')} s | "
             f"{_f(r.get('hybrid_kmh'), '.1f')} | {_f(r.get('ramp_kmh'), '.1f')} | "
-            f"{_f(r.get('bisection_kmh'), '.1f')} | {ref} | {' | '.join(errs)} |")
+            f"{_f(r.get('bisection_kmh'), '.1f')} | {_f(_small_kmh(r), '.1f')} | {ref} | "
+            f"{' | '.join(errs)} |")
     return "\n".join(out)
 
 
@@ -430,14 +439,14 @@ def write_outputs(rows: list[dict[str, Any]], data: dict[str, Any], stem: str) -
     cols = ["case", "label", "vehicle", "wheel", "rail", "gauge_mm", "mu", "contact",
             "linear_kmh", "quasilinear_kmh", "branch_kind", "fold_amplitude_mm",
             "quasilinear_s", "quasilinear_evaluations", "seed_rule_kmh", "hybrid_kmh",
-            "ramp_kmh", "bisection_kmh", "reference_kmh", "reference_search",
+            "ramp_kmh", "bisection_kmh", "small_start_kmh", "reference_kmh", "reference_search",
             "linear_error_pct", "quasilinear_error_pct", "hybrid_error_pct", "linear_s",
             "hybrid_s", "nonlinear_s", "error"]
     with open(RESULTS / f"{stem}.csv", "w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=cols, extrasaction="ignore")
         w.writeheader()
         for r in rows:
-            w.writerow(r)
+            w.writerow(r | {"small_start_kmh": _small_kmh(r)})
 
 
 def plot(rows: list[dict[str, Any]], path: Path = FIGURE) -> None:

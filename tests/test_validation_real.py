@@ -20,6 +20,8 @@ BENCH = Path(__file__).resolve().parents[1] / "bench" / "validation_real.py"
 #: matrix cases run here (numbers of bench/validation_real.py's CASES): see the docstrings
 SUBSET = {
     1: "coach, new S1002 on 60E1 1:40, raw rigid table (issue 12: -9.3 % before)",
+    7: "coach, new S1002 on 60E1 1:20, rigid: a supercritical branch whose slowly growing "
+       "cycles only the small-start search sees (-5.1 % against the large-start searches)",
     8: "coach, wear 2/3 on 60E1 1:20, 1432 mm, elastic: the carbody-bogie mode and the bogie "
        "hunting mode change roles along the branch (+24 % before the rival-mode restart)",
     14: "bogie6, new S1002, elastic contact (supercritical branch)",
@@ -46,6 +48,7 @@ def test_pure_quasilinear_within_2pct_of_time_integration(index, reference_dir):
     assert row["quasilinear_converged"], row["quasilinear_message"]
     assert row["reference_kmh"] is not None, row["nonlinear"]
     nl = row["nonlinear"]
-    assert nl["ramp"]["converged"] and nl["bisection"]["converged"], nl
+    # the search that gives the reference bracketed the change between runs that were checked
+    assert nl[row["reference_search"]]["converged"], nl
     assert abs(row["quasilinear_error_pct"]) <= 2.0, (row["quasilinear_kmh"],
                                                       row["reference_kmh"])

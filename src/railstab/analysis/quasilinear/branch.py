@@ -31,10 +31,12 @@ from .critical import QuasilinearCriticalSpeed, point_result, settings_of
 from .iteration import DEFAULT_MAX_ITER, DEFAULT_TOL
 from .point import QuasilinearPoint, reference_index, solve_amplitude, taylor_start
 
-#: the definition of the quasilinear critical speed at the fold of the branch
-FOLD_DEFINITION = ("lowest speed on the quasilinear branch of limit cycles over the amplitudes "
-                   "given (its fold, or the Hopf point where the branch is supercritical): the "
-                   "quasilinear estimate of the nonlinear critical speed")
+#: the definition of the critical speed at the fold of a branch over given amplitudes (the
+#: automatic critical speed has its own: ``critical.FOLD_DEFINITION``)
+BRANCH_FOLD_DEFINITION = ("lowest speed on the quasilinear branch of limit cycles over the "
+                          "amplitudes given (its fold, or the Hopf point where the branch is "
+                          "supercritical): the quasilinear estimate of the nonlinear critical "
+                          "speed")
 
 
 @dataclass(frozen=True)
@@ -91,7 +93,7 @@ class QuasilinearBranch:
         if i is None:
             msgs = sorted({r.message for r in self.results})
             return QuasilinearCriticalSpeed(
-                definition=FOLD_DEFINITION, critical_speed_ms=None,
+                definition=BRANCH_FOLD_DEFINITION, critical_speed_ms=None,
                 converged=bool(np.all(self.converged)),
                 message="no point of the branch has a critical speed: " + "; ".join(msgs),
                 evaluations=sum(r.evaluations for r in self.results))
@@ -102,8 +104,8 @@ class QuasilinearBranch:
                       else "")
                    + ("" if point.converged else f"; {point.message}"))
         settings = dict(point.settings) | {"amplitudes_m": [float(a) for a in self.amplitudes]}
-        return replace(point, definition=FOLD_DEFINITION, message=message, settings=settings,
-                       evaluations=sum(r.evaluations for r in self.results))
+        return replace(point, definition=BRANCH_FOLD_DEFINITION, message=message,
+                       settings=settings, evaluations=sum(r.evaluations for r in self.results))
 
     def stable_amplitude_at(self, speed: float) -> float | None:
         """Amplitude [m] of the stable part of the branch at ``speed`` [m/s] (interpolated)."""
