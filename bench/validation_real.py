@@ -81,6 +81,9 @@ START_M = 0.008
 #: is judged decaying; a small start shows the growth
 SMALL_START_M = 0.00015
 SMALL_START_S = 60.0
+#: the centre of the searches' brackets [m/s] when neither the linear nor the quasilinear
+#: method has a critical speed in range (400 km/h)
+NO_ESTIMATE_MS = 400.0 / 3.6
 #: starts of the ramp tried, each 1.25 times higher (from 1.2 times the quasilinear estimate)
 RAMP_TRIES = 6
 #: the three searches; the reference is the lowest speed at which any of them hunts
@@ -114,7 +117,21 @@ CASES: tuple[tuple[str, str, str, float, float, str], ...] = (
     ("bogie6", "1/3", "1:20", 1432.0, 0.4, "rigid"),
     ("bogie6", "2/3", "1:40", 1437.0, 0.3, "elastic"),
     ("bogie6", "worn", "1:40", 1432.0, 0.4, "rigid"),
+    # cases 19-28: a second set, added after the method had been tuned on 1-18, as a check
+    # out of that sample (other combinations of the same levels)
+    ("coach", "1/3", "1:20", 1435.0, 0.3, "rigid"),
+    ("coach", "new", "1:20", 1437.0, 0.2, "elastic"),
+    ("coach", "worn", "1:40", 1437.0, 0.2, "rigid"),
+    ("coach", "2/3", "1:40", 1432.0, 0.4, "elastic"),
+    ("coach", "new", "1:40", 1437.0, 0.4, "rigid"),
+    ("bogie6", "2/3", "1:40", 1432.0, 0.2, "rigid"),
+    ("bogie6", "new", "1:20", 1435.0, 0.3, "elastic"),
+    ("bogie6", "1/3", "1:40", 1437.0, 0.3, "elastic"),
+    ("bogie6", "worn", "1:20", 1437.0, 0.3, "rigid"),
+    ("coach", "worn", "1:20", 1435.0, 0.2, "rigid"),
 )
+#: the first set (the rest were added as a check out of sample)
+FIRST_SET = 18
 WEAR = {"new": 0.0, "1/3": 1.0 / 3.0, "2/3": 2.0 / 3.0}
 INCLINATION = {"1:40": 1.0 / 40.0, "1:20": 1.0 / 20.0}
 
@@ -320,7 +337,9 @@ def run_case(task: tuple[int, tuple, str, Any]) -> dict[str, Any]:
         row["hybrid_kmh"] = None if h is None else _kmh(h.critical_speed_ms)
         row["hybrid_message"] = None if h is None else h.message
         if nonlinear:
-            guess = q.critical_speed_ms or lin.critical_speed_ms
+            # the searches' brackets are centred on an estimate; without one (no critical
+            # speed by either method in range) on NO_ESTIMATE_MS, widened from there
+            guess = q.critical_speed_ms or lin.critical_speed_ms or NO_ESTIMATE_MS
             t = time.perf_counter()
             if isinstance(nonlinear, dict):  # the reference of a saved run (--nonlinear-from)
                 nl, row["nonlinear_reused"] = nonlinear["nonlinear"], True
@@ -354,8 +373,16 @@ def _warm() -> None:
     quasilinear_critical_speed(m)
 
 
-def summary(rows: list[dict[str, Any]]) -> dict[str, Any]:
-    out = {}
+def summary(rows: list[dict[str, Any]], sets: bool = True) -> dict[str, Any]:
+    """Mean, worst and counts of the errors of each method (and, with ``sets``, the same for
+    the first set, cases 1-18, and the check set, 19-28, alone)."""
+    out: dict[str, Any] = {}
+    if sets:
+        first = [r for r in rows if r["case"] <= FIRST_SET]
+        check = [r for r in rows if r["case"] > FIRST_SET]
+        if first and check:
+            out["first_set"] = summary(first, sets=False)
+            out["check_set"] = summary(check, sets=False)
     for key in ("linear", "quasilinear", "hybrid"):
         e = np.array([abs(r[f"{key}_error_pct"]) for r in rows
                       if r.get(f"{key}_error_pct") is not None])

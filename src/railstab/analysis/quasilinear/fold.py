@@ -15,6 +15,9 @@ References
 ----------
 Brent, R. P. (1973). *Algorithms for minimization without derivatives*, Prentice-Hall, ch. 5.
 Seydel, R. (2010). *Practical bifurcation and stability analysis*, 3rd ed., Springer, ch. 7.
+Wickens, A. H. (2003). *Fundamentals of rail vehicle dynamics: guidance and stability*, Swets &
+Zeitlinger (the critical speed of wheelsets and bogies against the equivalent conicity).
+EN 15302:2021 (the equivalent conicity; its harmonic linearisation of Δr).
 """
 
 from __future__ import annotations
@@ -33,9 +36,19 @@ from .point import QuasilinearPoint, solve_amplitude
 
 #: points of the coarse grid of amplitudes (without a flange)
 COARSE_POINTS = 6
-#: geometric nodes of the coarse grid below the flange ...
-BELOW_FLANGE_POINTS = 4
-#: ... up to this multiple of the flange clearance
+#: below the flange, coarse nodes lie at most this factor apart in amplitude ...
+MAX_NODE_RATIO = 4.0
+#: ... and the equivalent conicity varies between two of them by at most this share of its
+#: largest value there (or of CONICITY_FLOOR [-], so that a nearly cylindrical tread does not
+#: split the grid on noise)
+CONICITY_STEP = 0.3
+CONICITY_FLOOR = 0.02
+#: ... and at least this factor apart (a jump of the conicity gets a node on either side)
+MIN_NODE_RATIO = 1.3
+#: the fine amplitudes on which the conicity is sampled, and the phases of each cycle
+FINE_POINTS = 64
+CONICITY_PHASES = 64
+#: the nodes below the flange go up to this multiple of the flange clearance
 BELOW_FLANGE_TOP = 0.8
 #: nodes beyond it, as multiples of the flange clearance: where flange-bounded branches fold
 #: (the fold lies 1.0-1.3 clearances out on bogie6 and the coach, a narrow dip)
@@ -69,6 +82,10 @@ COARSE_TOL = 1e-4
 #: relative spread while the cycle's shape still moves (near-degenerate bogie modes; see
 #: :func:`~railstab.analysis.quasilinear.iteration.iterate`); the fold is polished after
 COARSE_SPEED_TOL = 1e-3
+#: failed coarse nodes next to a converged one within this factor of the lowest speed are
+#: solved again by continuation in shortened steps, with at most MEND_SOLVES solutions per gap
+MEND_FACTOR = 1.15
+MEND_SOLVES = 4
 #: largest factor by which the secant predictor moves the speed and frequency of a start
 PREDICTOR_STEP = 1.3
 #: restarts on a rival mode after a failed iteration (:func:`~.iteration.rival_mode`)
@@ -128,15 +145,96 @@ def _rising(points: list[QuasilinearPoint], bounds: tuple[float, float]) -> bool
     return a < b < c and c > RISE_STOP * lowest
 
 
-def coarse_grid(a_min: float, a_max: float, clearance: float | None) -> np.ndarray:
-    """The coarse amplitudes [m] of the fold search: geometric from ``a_min`` to ``a_max``
-    without a flange; with one, geometric up to ``BELOW_FLANGE_TOP`` clearances, then
+def harmonic_conicity(table, amplitudes: np.ndarray) -> np.ndarray:
+    """The first-harmonic equivalent conicity λ(A) = b₁(Δr) / (2A) [-] of the table's
+    rolling-radius difference over y = A sin θ, for every amplitude [m] (EN 15302's harmonic
+    linearisation of Δr, written here without its monotonicity check: a Δr that falls
+    somewhere gives a lower or negative value, not an error)."""
+    from ...geometry.tables import COL_DELTA_R
+
+    theta = (np.arange(CONICITY_PHASES) + 0.5) * (2.0 * np.pi / CONICITY_PHASES)
+    s = np.sin(theta)
+    y = np.outer(amplitudes, s)
+    dr = np.interp(y, table.y, table.data[:, COL_DELTA_R])
+    b1 = 2.0 * np.mean(dr * s, axis=1)
+    return b1 / (2.0 * amplitudes)
+
+
+def coarse_grid(a_min: float, a_max: float, clearance: float | None,
+                table=None) -> np.ndarray:
+    """The coarse amplitudes [m] of the fold search.
+
+    Without a flange: geometric from ``a_min`` to ``a_max``. With one: below
+    ``BELOW_FLANGE_TOP`` clearances, nodes at most ``MAX_NODE_RATIO`` apart in amplitude and,
+    given the contact ``table``, also close enough in equivalent conicity: between two nodes
+    :func:`harmonic_conicity` varies by at most ``CONICITY_STEP`` of its largest value there
+    (or of ``CONICITY_FLOOR``), unless they are within ``MIN_NODE_RATIO`` of each other. The
+    critical speed of a wheelset-dominated mode follows the equivalent conicity (Wickens 2003),
+    so the branch's dips lie where the conicity changes — on worn wheels and wide gauges at 3–6
+    mm, between nodes a geometric grid spaces by a factor of 4 (a 2/3-worn wheel on 1:20 rails;
+    the worn wheel at 1437 mm: a fold at 4.5 mm that a geometric grid misses by 5 %). Beyond:
     ``FLANGE_NODES`` clearances (dense where flange-bounded branches fold) and ``a_max``."""
     if clearance is None or not a_min < BELOW_FLANGE_TOP * clearance < a_max:
         return np.geomspace(a_min, a_max, COARSE_POINTS)
-    below = np.geomspace(a_min, BELOW_FLANGE_TOP * clearance, BELOW_FLANGE_POINTS)
+    top = BELOW_FLANGE_TOP * clearance
+    below = [a_min]
+    fine = np.geomspace(a_min, top, FINE_POINTS)
+    lam = harmonic_conicity(table, fine) if table is not None else np.zeros_like(fine)
+    start = 0
+    for j in range(1, fine.size):
+        seg = lam[start:j + 1]
+        spread = float(seg.max() - seg.min())
+        scale = max(float(np.abs(seg).max()), CONICITY_FLOOR)
+        if fine[j] > MAX_NODE_RATIO * below[-1] * (1.0 + 1e-12) or spread > CONICITY_STEP * scale:
+            k = max(j - 1, start + 1)
+            if fine[k] < MIN_NODE_RATIO * below[-1]:
+                continue  # too close to the last node: wait for the conicity to settle
+            start = k
+            below.append(float(fine[start]))
+    below.append(top)
     beyond = [clearance * f for f in FLANGE_NODES if clearance * f < a_max]
     return np.unique(np.concatenate([below, beyond, [a_max]]))
+
+
+def mend(coarse: list[QuasilinearPoint], solve: Callable[..., QuasilinearPoint],
+         bounds: tuple[float, float]) -> list[QuasilinearPoint]:
+    """The coarse nodes with their failed ones next to a low converged one solved again by
+    continuation from it in shortened steps (sorted by amplitude).
+
+    A node fails where the branch turns fast between two nodes (at the flange, at a jump of the
+    contact point) or where the cycle of the last node is a poor start; from a converged
+    neighbour whose speed lies within ``MEND_FACTOR`` of the lowest found, the amplitude step is
+    halved (in log A) until a point converges, which becomes the start of the next try, up to
+    ``MEND_SOLVES`` solutions per gap, in both directions (Seydel 2010, ch. 4: step-length
+    control of continuation). The intermediate points join the coarse nodes."""
+    nodes = sorted(coarse, key=lambda p: p.amplitude)
+    tried: set[int] = set()
+    while True:
+        found = [p.speed for p in nodes if _ok(p, bounds)]
+        if not found:
+            return nodes
+        low = min(found)
+        gap = next(((i, j) for i, p in enumerate(nodes) if not p.converged and id(p) not in tried
+                    for j in (i - 1, i + 1) if 0 <= j < len(nodes)
+                    and _ok(nodes[j], bounds) and nodes[j].speed <= MEND_FACTOR * low), None)
+        if gap is None:
+            return nodes
+        i, j = gap
+        tried.add(id(nodes[i]))
+        target, src, goal = nodes[i].amplitude, nodes[j], nodes[i].amplitude
+        new: list[QuasilinearPoint] = []
+        for _ in range(MEND_SOLVES):
+            q = solve(goal, src.state, coarse=True)
+            if _ok(q, bounds):
+                new.append(q)
+                if goal == target:
+                    break
+                src, goal = q, target
+            else:
+                goal = math.sqrt(src.amplitude * goal)
+        if new and new[-1].amplitude == target:
+            nodes = [p for k, p in enumerate(nodes) if k != i]
+        nodes = sorted(nodes + new, key=lambda p: p.amplitude)
 
 
 def fold_search(model: VehicleModel, balance: Balance, start: State, a_min: float, a_max: float,
@@ -147,7 +245,7 @@ def fold_search(model: VehicleModel, balance: Balance, start: State, a_min: floa
     its lowest speed (see the module docstring); ``bounds`` (v_min, v_max) [m/s] is the speed
     range of the search, ``clearance`` [m] the flange clearance (or flange-contact onset)."""
     out = FoldSearch()
-    grid = coarse_grid(a_min, a_max, clearance)
+    grid = coarse_grid(a_min, a_max, clearance, model.contact.table)
     planned = grid.size + REFINE_STEPS
     state = start
 
@@ -235,6 +333,7 @@ def fold_search(model: VehicleModel, balance: Balance, start: State, a_min: floa
             state = p.state
         if clearance is not None and a > clearance and _rising(coarse, bounds):
             break
+    coarse = mend(coarse, solve, bounds)
     good = [i for i, p in enumerate(coarse) if _ok(p, bounds)]
     if not good:
         out.message = ("no amplitude of the branch has a converged critical speed in "

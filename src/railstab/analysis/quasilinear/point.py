@@ -140,7 +140,54 @@ def taylor_start(model: VehicleModel, balance: Balance, v_min: float, v_max: flo
     if not analysis.modes:
         raise ValueError(f"quasilinear: model {model.name!r} has no oscillatory mode at "
                          f"{v_max:g} m/s")
-    return start_state(model, balance, analysis.hunting_mode(), v_max), lin
+    state = start_state(model, balance, analysis.hunting_mode(), v_max)
+    return harmonic_start(model, balance, state, 0.5 * (v_min + v_max)) or state, lin
+
+
+#: amplitude [m] and passes of :func:`harmonic_start`
+HARMONIC_START_AMPLITUDE = 1e-3
+HARMONIC_START_PASSES = 3
+
+
+def harmonic_start(model: VehicleModel, balance: Balance, state: State, speed: float
+                   ) -> State | None:
+    """A start from the equivalent model instead of the Taylor one, where the Taylor model
+    has no Hopf point in range (None if it finds no hunting mode).
+
+    Where the rolling-radius difference jumps at y = 0 (a rigid contact point switching sides
+    on some worn or wide-gauge pairs), the Taylor face is the derivative of a jump: its model
+    is unstable from the lowest speed, or stable to the highest, with "hunting" modes at
+    40-50 Hz, and no start for a cycle at 4-8 Hz. Here the hunting mode (the same selection as
+    the Taylor model's: :func:`~railstab.analysis.linear.modes.hunting_mode_of`) of the
+    equivalent model at ``speed`` [m/s] over a cycle of ``HARMONIC_START_AMPLITUDE`` is taken
+    instead, ``HARMONIC_START_PASSES`` times from the last one (the first from ``state``'s
+    shape): the describing functions of that amplitude see the average slope of the jump."""
+    from ..linear.modes import first_order_matrix, hunting_mode_of
+
+    q = state.motion.amplitudes[0]
+    omega = state.motion.omega
+    found = None
+    for _ in range(HARMONIC_START_PASSES):
+        ref = np.max(np.abs(q[balance.lateral]))
+        if not ref > 0.0:
+            return found
+        amps = np.zeros((len(balance.harmonics), balance.n), dtype=complex)
+        amps[0] = q * (HARMONIC_START_AMPLITUDE / ref)
+        try:
+            faces = balance.faces(Motion(balance.harmonics, amps, omega, speed))
+        except ValueError:
+            return found
+        k_eq, c_eq, _ = balance.equivalent(faces)
+        lam, vec = np.linalg.eig(first_order_matrix(balance.mass, balance.damping + c_eq,
+                                                    balance.stiffness + k_eq))
+        keep = lam.imag > 1e-6 * np.abs(lam)
+        modes = modes_of(model, lam[keep], vec[:, keep], speed)
+        if not modes:
+            return found
+        mode = hunting_mode_of(modes)
+        found = start_state(model, balance, mode, speed)
+        q, omega = mode.shape[:balance.n], abs(mode.eigenvalue.imag)
+    return found
 
 
 def checked_amplitude(model: VehicleModel, amplitude: float) -> float:
