@@ -202,6 +202,35 @@ def test_rival_mode_is_the_least_stable_other_wheelset_mode():
     assert rival.motion.amplitudes.shape == (len(balance.harmonics), n)
 
 
+def test_harmonic_conicity_of_a_biconical_tread_is_its_describing_function():
+    # Δr = 2 λ1 y for |y| < y0 and slope 2 λ2 beyond: the first harmonic over y = A sin θ is
+    # the describing function of a piecewise-linear gain (Gelb & Vander Velde 1968, ch. 2):
+    # λ(A) = λ2 + (λ1 - λ2) (2/π) (asin u + u sqrt(1 - u²)), u = y0 / A, for A > y0
+    from types import SimpleNamespace
+
+    from railstab.analysis.quasilinear.fold import coarse_grid, harmonic_conicity
+    from railstab.geometry.tables import COL_DELTA_R
+
+    lam1, lam2, y0 = 0.05, 0.30, 3e-3
+    y = np.linspace(-12e-3, 12e-3, 4801)
+    dr = np.where(np.abs(y) < y0, 2 * lam1 * y,
+                  np.sign(y) * (2 * lam1 * y0 + 2 * lam2 * (np.abs(y) - y0)))
+    data = np.zeros((y.size, COL_DELTA_R + 1))
+    data[:, COL_DELTA_R] = dr
+    table = SimpleNamespace(y=y, data=data)
+    amp = np.array([1e-3, 2.9e-3, 4e-3, 6e-3, 9e-3])
+    u = np.minimum(y0 / amp, 1.0)
+    exact = lam2 + (lam1 - lam2) * (2 / np.pi) * (np.arcsin(u) + u * np.sqrt(1 - u ** 2))
+    # 64 phases and a 5 µm table step: the quadrature error of the kink is below 1e-3
+    assert harmonic_conicity(table, amp) == pytest.approx(exact, rel=1e-3)
+    # the coarse grid puts nodes where the conicity rises (3-6 mm) and few where it is flat
+    grid = coarse_grid(1e-4, 12e-3, 10e-3, table)
+    below = grid[grid <= 8e-3]
+    assert np.all(below[1:] / below[:-1] <= 4.0 + 1e-9)
+    assert np.sum((below > 3e-3) & (below < 8e-3)) >= 2
+    assert np.sum(below < 3e-3) <= 4
+
+
 def test_non_convergence_is_reported():
     model = railstab.load("coach")
     p = quasilinear_point(model, 60.0, 1e-3, max_iter=2)
@@ -233,6 +262,14 @@ def test_bad_amplitude(kwargs, pattern):
         quasilinear_point(model, 40.0, **kwargs)
     with pytest.raises(ValueError, match=pattern):
         quasilinear_critical_speed(model, **kwargs)
+
+
+def test_bad_harmonics():
+    model = railstab.load("bogie6")
+    with pytest.raises(ValueError, match="harmonics: orders up to 5"):
+        quasilinear_critical_speed(model, harmonics=(1, 3, 5, 7))
+    with pytest.raises(ValueError, match="harmonics must start with 1"):
+        quasilinear_critical_speed(model, harmonics=(3,))
 
 
 def test_cli_quasilinear_json_keys(cli):

@@ -27,6 +27,10 @@ SUBSET = {
     14: "bogie6, new S1002, elastic contact (supercritical branch)",
     15: "bogie6, the worn wheel, elastic contact, mu 0.2 (fold near the flange)",
     17: "bogie6, wear state 2/3, elastic, gauge 1437 mm",
+    21: "coach, the worn wheel at 1437 mm, mu 0.2, rigid: a fold at 4.5 mm between the nodes of "
+        "a geometric grid (the conicity-guided grid; check set)",
+    23: "coach, new S1002 at 1437 mm, mu 0.4, rigid: a fold at 7.1 mm next to a failing node "
+        "(continuation in shortened steps; check set)",
 }
 
 

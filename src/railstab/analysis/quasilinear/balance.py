@@ -36,7 +36,7 @@ from functools import cached_property
 
 import numpy as np
 
-from ...vehicle.elements.base import HARMONIC_POINTS, Cycle, HarmonicFace
+from ...vehicle.elements.base import HARMONIC_POINTS, HIGHEST_HARMONIC, Cycle, HarmonicFace
 from ...vehicle.model import VehicleModel
 
 #: relative change of frequency and speed within which a Jacobian of the higher-order balance
@@ -92,6 +92,9 @@ class Balance:
         if not h or h[0] != 1 or any(k < 1 for k in h) or len(set(h)) != len(h):
             raise ValueError(f"harmonics must start with 1 and be distinct positive orders, "
                              f"got {harmonics!r}")
+        if max(h) > HIGHEST_HARMONIC:
+            raise ValueError(f"harmonics: orders up to {HIGHEST_HARMONIC} (the highest harmonic "
+                             f"of the elements' forces), got {harmonics!r}")
         if int(points) != points or points < 4 * max(h) + 4:
             raise ValueError(f"points must be an integer >= {4 * max(h) + 4} for harmonics up "
                              f"to {max(h)}, got {points!r}")
