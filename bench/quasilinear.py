@@ -1,8 +1,9 @@
 """Cost of the quasilinear critical speed (the fold) against the linear and nonlinear ones.
 
 Measured on the quantity the user needs — the critical speed itself — in one run, for the coach
-(the built-in Manchester vehicle 1 on S1002 / 60E1), the coach on the raw rigid table (a
-subcritical branch with its fold at 0.5 mm) and bogie6 at C = 6 mm (a fold on the flange):
+(the built-in Manchester vehicle 1 on S1002 / 60E1, elastic Kik-Piotrowski contact), the coach
+on the raw rigid table (``contact.contact_model=rigid``: a subcritical branch with its fold at
+0.5 mm) and bogie6 at C = 6 mm (a fold on the flange):
 
 - in-process wall time of the linear critical speed, of the automatic quasilinear critical
   speed (``quasilinear_critical_speed(model)``: the fold of the branch), and of the nonlinear
@@ -33,7 +34,7 @@ from railstab.analysis.quasilinear import quasilinear_critical_speed
 
 TARGETS = {"fold_s": 0.1, "fold_over_linear": 15.0, "nonlinear_cpu_over_fold": 30.0,
            "command_over_linear": 1.3}
-CASES = (("coach", "coach", []), ("coach_raw", "coach", ["contact.table_smoothing=0"]),
+CASES = (("coach", "coach", []), ("coach_raw", "coach", ["contact.contact_model=rigid"]),
          ("bogie6_C6", "bogie6", ["contact.flange_clearance=0.006"]))
 REPEAT = 3
 

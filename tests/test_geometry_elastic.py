@@ -321,21 +321,24 @@ def test_worn_wheel_tables(inclination):
 
 # --------------------------------------------------------------------------- vehicle files
 def test_vehicle_file_contact_model():
-    """``contact.contact_model``: the coach keeps its rigid 1 mm-smoothed table; ``elastic``
-    gives the patch at the coach's own static wheel load (its weight over 8 wheels); a real
-    profile without the field gets the elastic model."""
+    """``contact.contact_model``: the coach is elastic, unsmoothed, at its own static wheel
+    load (its weight over 8 wheels); ``rigid`` gives the raw rigid table (no smoothing), and
+    ``table_smoothing`` still smooths it; a real profile without the field gets the elastic
+    model."""
     from railstab.vehicle.builtin import builtin_parameters
     from railstab.vehicle.contact_geometry import contact_table_for
     from railstab.vehicle.load import load
     from railstab.vehicle.model import build_model
 
-    coach = load("coach")
-    assert coach.contact.table.meta["contact_model"] == "rigid"
-    assert coach.contact.table.meta["smoothing"] == pytest.approx(0.00105)
-    el = load("coach", ["contact.contact_model=elastic", "contact.table_smoothing=0"])
-    meta = el.contact.table.meta
+    meta = load("coach").contact.table.meta
     weight = (32000.0 + 2 * 2615.0 + 4 * 1813.0) * 9.81  # masses: Iwnicki (1998)
     assert meta["contact_model"] == "elastic" and meta["wheel_load"] == pytest.approx(weight / 8)
+    assert meta["smoothing"] == 0.0
+    raw = load("coach", ["contact.contact_model=rigid"]).contact.table.meta
+    assert raw["contact_model"] == "rigid" and raw["smoothing"] == 0.0
+    smoothed = load("coach", ["contact.contact_model=rigid", "contact.table_smoothing=0.001"])
+    # the moving average spans an odd number of 0.05 mm steps: 21 steps = 1.05 mm
+    assert smoothed.contact.table.meta["smoothing"] == pytest.approx(0.00105)
     raw = builtin_parameters("coach")
     for key in ("contact_model", "table_smoothing", "elastic_wheel_load"):
         raw["contact"].pop(key)

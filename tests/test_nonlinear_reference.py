@@ -102,17 +102,23 @@ def test_compiled_equals_solve_ivp_bogie6_hunting():
     assert errors[2] < 2e-8 and errors[3] < 1e-8  # 1e-8 / 8 mm ~ 1e-6 relative
 
 
+# The coach's contact table (elastic, 0.05 mm steps) is piecewise linear: at its nodes the
+# right-hand side is only Lipschitz, and the error of the 5(4) pair falls there more slowly than
+# the tolerance, about as its square root (~10x per 100x in rtol). The tests ask for half of
+# that rate: > 5x per 100x in rtol, > 10x per 1000x.
+
+
 def test_compiled_equals_solve_ivp_coach_short():
     _, _, errors = _compare("coach", 60.0, 0.5, "RK45", 1e-9, (1e-4, 1e-6, 1e-9))
-    assert errors[0] > 10 * errors[1] > 100 * errors[2]
+    assert errors[0] > 5 * errors[1] > 50 * errors[2]
     assert errors[2] < 2e-8
 
 
 @pytest.mark.slow
 def test_compiled_equals_solve_ivp_coach_seconds():
-    # 3 s of the coach on S1002/60E1 (17 DOF) against DOP853 at 1e-10: about a minute
+    # 3 s of the coach on S1002/60E1 (17 DOF) against DOP853 at 1e-10: a few minutes
     _, _, errors = _compare("coach", 60.0, 3.0, "DOP853", 1e-10, (1e-6, 1e-8, 1e-10))
-    assert errors[0] > 10 * errors[1]
+    assert errors[0] > 5 * errors[1] > 25 * errors[2]
     assert errors[2] < 1e-8
 
 

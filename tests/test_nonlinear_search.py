@@ -141,9 +141,9 @@ def test_coach_both_searches_and_branch():
     from railstab.analysis.nonlinear.diagram import bifurcation
 
     coach = load("coach")
-    # on the smoothed S1002/60E1 table the branch is supercritical: hunting starts at the Hopf
-    # point of the Taylor-linearised model (Hopf bifurcation theory), far below the usual
-    # equivalent-conicity linearisation at 3 mm
+    # on the elastic S1002/60E1 table the branch is supercritical: hunting starts at the Hopf
+    # point of the Taylor-linearised model (Hopf bifurcation theory), well below (by more
+    # than 10 %) the usual equivalent-conicity linearisation at 3 mm
     lin = critical_speed(coach).critical_speed_ms
     lin3 = critical_speed(load("coach", ["contact.linearisation=harmonic"])).critical_speed_ms
     bis = bisection(coach, tol=0.25)
@@ -151,17 +151,19 @@ def test_coach_both_searches_and_branch():
     for res in (bis, rmp):
         assert res.converged
         assert abs(res.critical_speed_ms - lin) <= res.tolerance_ms + 0.01 * lin
-        assert res.critical_speed_ms < 0.8 * lin3
+        assert res.critical_speed_ms < 0.9 * lin3
         assert res.amplitude_m < 0.003
     assert abs(bis.critical_speed_ms - rmp.critical_speed_ms) <= (
         bis.tolerance_ms + rmp.tolerance_ms)
-    diagram = bifurcation(coach, np.arange(40.0, 101.0, 10.0))
+    step = 10.0
+    diagram = bifurcation(coach, np.arange(50.0, 111.0, step))
     down = {p["speed_ms"]: p for p in diagram.branch("down")}
     up = {p["speed_ms"]: p for p in diagram.branch("up")}
-    for v in (60.0, 70.0, 90.0, 100.0):  # one stable cycle: both chains on it
+    for v in (70.0, 80.0, 90.0, 100.0):  # one stable cycle: both chains on it
         assert down[v]["amplitude_m"] == pytest.approx(up[v]["amplitude_m"], rel=0.05)
     assert 0.0060 < down[90.0]["amplitude_m"] < 0.00705  # flange-bounded
-    assert diagram.fold_speed_ms <= 50.0
+    # supercritical: cycles from the Hopf point on, so at the first grid speed above it
+    assert lin < diagram.fold_speed_ms <= lin + step
 
 
 @pytest.mark.slow

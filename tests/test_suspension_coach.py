@@ -6,9 +6,11 @@ Sources and tolerances:
   Alonso, Giménez & Gómez, Veh. Syst. Dyn. 49, 2011): held here for the fold of the branch
   (the critical speed) and for the fold of the flange-bounded cycles, where the blow-off acts;
 - the fold of the small cycles (where the blow-off sets in and the stable small cycle is lost)
-  is held to 3 %: observed -1.0 % at the nominal 3 kN, -2.3 and -2.7 % at 2.5 and 2 kN
+  is held to 3 %: observed on the elastic coach -2.3 % at the nominal 3 kN (-2.5 % for the
+  branch's grid point that this test takes), -2.0 and -0.3 % at 2.5 and 2 kN
   (docs/suspension.md: the clipped damper force's higher harmonics and the trailing bogie's
-  own cycle, which the one-mode first harmonic leaves out, matter most there);
+  own cycle, which the one-mode first harmonic leaves out, matter most there); the
+  flange-bounded fold at 3 kN is observed at +1.9 % (grid point), close to the 2 %;
 - at a supercritical Hopf point the cycle grows from zero amplitude (Seydel 2010, ch. 2 and 7),
   so the damper force at the critical speed tends to zero: the blow-off cannot act there; it
   acts on the large cycles (its force F_b is reached at a few mm);

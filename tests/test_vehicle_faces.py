@@ -49,11 +49,17 @@ def test_contact_taylor_equals_fd_jacobian_conical(law):
     np.testing.assert_allclose(-jac[:, 2:], c_c, rtol=1e-5, atol=1e-3 * np.abs(c_c).max())
 
 
-def test_contact_taylor_equals_fd_jacobian_real_profiles():
-    # S1002/60E1: the raw table's Δr jumps near y = 0.2 mm, so its Jacobian at 0 depends on
-    # the step; on a table smoothed over 2 mm both sides converge as O(h²): with h = dy the
-    # second-order terms are below 1 %
-    model = load("coach", ["contact.table_smoothing=0.002", "contact.linearisation=derivative",
+@pytest.mark.parametrize("table", [
+    # S1002/60E1: the raw rigid table's Δr jumps near y = 0.2 mm, so its Jacobian at 0 depends
+    # on the step; on a rigid table smoothed over 2 mm both sides converge as O(h²)
+    ["contact.contact_model=rigid", "contact.table_smoothing=0.002"],
+    # the coach's own elastic (Kik-Piotrowski) table: its patch integrals are smooth in y
+    # (docs/geometry.md), so no smoothing is needed
+    [],
+])
+def test_contact_taylor_equals_fd_jacobian_real_profiles(table):
+    # with h = dy the second-order terms are below 1 %
+    model = load("coach", [*table, "contact.linearisation=derivative",
                            "contact.derivative_half_width=5.0e-5"])
     el = model.contact
     loads = model.wheelsets[0].wheel_loads

@@ -249,14 +249,16 @@ def _coach_model() -> dict[str, Any]:
                     "inclination": 1.0 / 40.0, "flange_back_spacing": 1.360,
                     "rolling_radius": r0, "law": "she", "friction": 0.3,
                     "table_half_width": 0.012,
-                    # the rigid contact point of S1002/60E1 jumps near y = 0.2 mm (two-point
-                    # contact at the tread centre); an elastic contact patch, some 20 mm wide
-                    # there, spreads such a jump: the rigid table is smoothed over 1 mm
-                    # (docs/vehicle.md). The elastic (Kik-Piotrowski) patch replaces that with
-                    # `"contact_model": "elastic", "table_smoothing": 0.0` on the next line.
-                    "contact_model": "rigid", "table_smoothing": 0.001,
+                    # elastic contact (Kik-Piotrowski: Piotrowski & Kik 2008, Veh. Syst. Dyn.
+                    # 46, 27-48; docs/geometry.md): the rigid S1002/60E1 contact point jumps
+                    # near y = 0.2 mm (two-point contact at the tread centre); the contact
+                    # patch, some 20 mm wide there, spreads the jump. The raw rigid table is
+                    # `--set contact.contact_model=rigid` (table_smoothing is then 0), the
+                    # earlier 1 mm-smoothed rigid table `--set contact.contact_model=rigid
+                    # --set contact.table_smoothing=0.001` (docs/vehicle.md).
+                    "contact_model": "elastic", "table_smoothing": 0.0,
                     "elastic_wheel_load": _coach_wheel_load(),
-                    # the Taylor face at y = 0 (the smoothed table has a slope there);
+                    # the Taylor face at y = 0 (the patch makes the table smooth there);
                     # contact.linearisation=harmonic gives the usual equivalent-conicity
                     # practice at linearisation_amplitude (3 mm)
                     "linearisation": "derivative", "linearisation_amplitude": 0.003},
