@@ -75,6 +75,14 @@ def load(ks: float | None = None, fb: float | None = None, base: str = "coach_yd
 
 
 # ------------------------------------------------------------------ helpers
+def converged_index(branch, amplitude: float) -> int:
+    """Index of the largest branch amplitude <= ``amplitude`` [m] with a converged point and a
+    speed (on the elastic table the branch is lost beyond the flange contact, 6.25 mm)."""
+    ok = np.flatnonzero(branch.converged & np.isfinite(branch.speeds)
+                        & (branch.amplitudes <= amplitude + 1e-12))
+    return int(ok[-1])
+
+
 def damper_forces(model, x: np.ndarray) -> np.ndarray:
     """Forces [N] of the Maxwell dampers over a run's states, (n_dampers, n_t)."""
     return np.array([model.element_forces(d, x, 1.0)[:, 0]
@@ -106,7 +114,11 @@ def _vertex(a: np.ndarray, v: np.ndarray, i: int) -> tuple[float, float]:
 
 def branch_folds(branch) -> dict[str, Any]:
     """Fold (lowest speed), the top of the first stable part (the small cycles' fold) and the
-    next minimum (the flange-bounded cycles' fold) of a quasilinear branch."""
+    lowest point after it (the flange-bounded cycles' fold) of a quasilinear branch.
+
+    The lowest point, not the next local minimum: at low blow-off forces the falling part of
+    the branch can wiggle by a few cm/s well before the flange (2 kN on the elastic coach:
+    a 0.06 m/s dip at 2.5 mm, the flange-bounded fold at 5.75 mm)."""
     a, v = branch.amplitudes, branch.speeds
     i0 = branch.fold_index
     out: dict[str, Any] = {"fold_ms": branch.fold_speed_ms,
@@ -121,10 +133,11 @@ def branch_folds(branch) -> dict[str, Any]:
     if i + 1 >= a.size or not np.isfinite(v[i + 1]):
         return out
     out["upper_fold_amplitude_m"], out["upper_fold_ms"] = _vertex(a, v, i)
-    j = i + 1
-    while j + 1 < a.size and np.isfinite(v[j + 1]) and v[j + 1] <= v[j]:
-        j += 1
-    if j + 1 < a.size:
+    end = i + 1  # the branch after the upper fold, up to where it is lost (non-finite)
+    while end < a.size and np.isfinite(v[end]):
+        end += 1
+    j = i + 1 + int(np.argmin(v[i + 1:end]))
+    if j + 1 < end:  # a minimum with a rising side: the flange-bounded fold
         out["flange_fold_amplitude_m"], out["flange_fold_ms"] = _vertex(a, v, j)
     return out
 
@@ -191,8 +204,9 @@ def continuation_fold(model, v_on: float, x_on: np.ndarray, v_off: float, on_bra
 
 def nl_flange_fold(model, branch, folds, threshold: float) -> dict[str, Any]:
     """Lowest speed of the nonlinear flange-bounded cycle: from the quasilinear cycle at 7.5 mm
-    at 1.06 x the quasilinear flange fold, continued down."""
-    k = int(np.argmin(np.abs(branch.amplitudes - 7.5e-3)))
+    (or the largest converged one below) at 1.06 x the quasilinear flange fold, continued
+    down."""
+    k = converged_index(branch, 7.5e-3)
     point = branch.results[k].point
     v_q = folds["flange_fold_ms"]
     x0 = cycle_state(model, point, float(branch.amplitudes[k]))
@@ -310,9 +324,10 @@ def main() -> dict[str, Any]:
                 100 * (q / fold["fold_ms"] - 1)
     # a run on the flange-bounded cycle: damper forces there
     v_big = 0.5 * (folds["upper_fold_ms"] + folds["flange_fold_ms"]) + 2.0
-    k = int(np.argmin(np.abs(branch_yd.amplitudes - 7.0e-3)))
+    k = converged_index(branch_yd, 7.0e-3)
     sim_b = simulate(yd, v_big, RUN.duration,
-                     x0=cycle_state(yd, branch_yd.results[k].point, 7.0e-3),
+                     x0=cycle_state(yd, branch_yd.results[k].point,
+                                    float(branch_yd.amplitudes[k])),
                      **RUN.simulate_kwargs())
     f_b = damper_forces(yd, sim_b.x)
     data["large_cycles"]["flange_cycle_run"] = {
