@@ -76,6 +76,9 @@ def quasilinear_critical_cli(vehicle, amplitude_m: float | None, json_: bool,
         if rule is not None and rule.critical_speed_ms is not None:
             typer.echo(f"  seed paper's rule, A = the flange clearance "
                        f"({rule.amplitude_m * 1e3:.3g} mm): {rule.critical_speed_kmh:.1f} km/h")
+        elif rule is not None:
+            typer.echo(f"  seed paper's rule, A = the flange clearance "
+                       f"({rule.amplitude_m * 1e3:.3g} mm): {rule.message}")
 
 
 def quasilinear_bifurcation_cli(vehicle, amps: np.ndarray, plot: Path | None,

@@ -213,11 +213,14 @@ def quasilinear_critical_speed(model: VehicleModel, amplitude: float | None = No
     branch = branch_of_points(model, search.sorted(), (lo, hi), settings)
     rule = None
     if clearance is not None and a_min < clearance:
-        same = [p for p in search.points if abs(p.amplitude - clearance) <= 1e-9 * clearance]
+        same = [p for p in (*search.points, *search.above)
+                if abs(p.amplitude - clearance) <= 1e-9 * clearance]
         near = min((p for p in search.points if p.converged and p.state is not None),
                    key=lambda p: abs(p.amplitude - clearance), default=None)
         if same and not same[-1].converged:
-            rule_point = same[-1]  # the node at the clearance did not converge: say so
+            # the node at the clearance did not converge, or lies above the search's speed
+            # ceiling (1.5 times the lowest speed found): say so
+            rule_point = same[-1]
         else:  # polish the node at the clearance (a step or two), or solve from the nearest
             rule_point = solve_amplitude(model, balance, clearance,
                                          near.state if near is not None else state,

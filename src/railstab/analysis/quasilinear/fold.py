@@ -68,8 +68,9 @@ REFINE_STEPS = 8
 #: beyond the flange the continuation stops when two nodes in a row rise and the last lies this
 #: factor above the lowest speed so far (the flange only stiffens the branch further out)
 RISE_STOP = 1.2
-#: coarse nodes beyond the flange stop once their speed exceeds this factor times the lowest
-#: speed found so far: they cannot hold the fold, and their exact speed is not needed
+#: coarse nodes from the flange clearance on stop once their speed exceeds this factor times the
+#: lowest speed found so far: they cannot hold the fold, and their exact speed is not needed
+#: (the seed rule's node, A = the clearance, included: it is then reported as above the ceiling)
 CEILING_FACTOR = 1.5
 #: iteration limit at the coarse nodes (a node that needs more lies where the branch turns
 #: steeply, beyond the flange; it is reported as not converged)
@@ -124,6 +125,8 @@ class FoldSearch:
 
     points: list[QuasilinearPoint] = field(default_factory=list)
     skipped: int = 0
+    #: the points stopped by the speed ceiling (their speeds only bound the branch there)
+    above: list[QuasilinearPoint] = field(default_factory=list)
     fold: QuasilinearPoint | None = None
     kind: str | None = None
     message: str = ""
@@ -263,6 +266,7 @@ def fold_search(model: VehicleModel, balance: Balance, start: State, a_min: floa
             p = restart(a, st, p, one)
         if ceiling is not None and p.message.startswith(ABOVE_CEILING):
             out.skipped += 1
+            out.above.append(p)
         else:
             out.points.append(p)
         if progress is not None:
@@ -323,7 +327,7 @@ def fold_search(model: VehicleModel, balance: Balance, start: State, a_min: floa
     for a in grid:
         found = [q.speed for q in coarse if _ok(q, bounds)]
         ceiling = (CEILING_FACTOR * min(found) if found and clearance is not None
-                   and a > clearance * (1.0 + 1e-9) else None)
+                   and a >= clearance * (1.0 - 1e-9) else None)
         p = solve(float(a), predicted(float(a), state), coarse=True, ceiling=ceiling,
                   restarts=True)
         if p.message.startswith(ABOVE_CEILING):
