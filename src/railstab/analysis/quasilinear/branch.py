@@ -31,6 +31,9 @@ from .critical import QuasilinearCriticalSpeed, point_result, settings_of
 from .iteration import DEFAULT_MAX_ITER, DEFAULT_TOL
 from .point import QuasilinearPoint, reference_index, solve_amplitude, taylor_start
 
+#: the settled spread of speed and frequency at which a branch point counts as converged
+#: (:func:`~railstab.analysis.quasilinear.iteration.iterate`'s ``speed_tol``)
+SPEED_TOL = 1e-4
 #: the definition of the critical speed at the fold of a branch over given amplitudes (the
 #: automatic critical speed has its own: ``critical.FOLD_DEFINITION``)
 BRANCH_FOLD_DEFINITION = ("lowest speed on the quasilinear branch of limit cycles over the "
@@ -172,7 +175,9 @@ def quasilinear_branch(model: VehicleModel, amplitudes: np.ndarray, *, progress=
                        harmonics: tuple[int, ...] = DEFAULT_HARMONICS) -> QuasilinearBranch:
     """The branch A(V) over ``amplitudes`` [m] (ascending): the quasilinear critical speed at
     each amplitude, each point warm-started from the last converged one (continuation), a
-    point lost on the way started again from the Taylor hunting mode.
+    point lost on the way started again from the Taylor hunting mode. A point whose speed and
+    frequency have settled to ``SPEED_TOL`` while its cycle's shape still moves (two bogies
+    hunting alike: near-degenerate modes) counts as converged, its message saying so.
 
     ``progress`` is an optional callable ``progress(done, total)``; the other keywords are
     those of :func:`~railstab.analysis.quasilinear.critical.quasilinear_critical_speed`.
@@ -189,10 +194,10 @@ def quasilinear_branch(model: VehicleModel, amplitudes: np.ndarray, *, progress=
     results: list[QuasilinearCriticalSpeed] = []
     for k, a in enumerate(amps):
         p = solve_amplitude(model, balance, float(a), state, reference=ref, tol=tol,
-                            max_iter=max_iter, speed_bounds=(lo, hi))
+                            max_iter=max_iter, speed_bounds=(lo, hi), speed_tol=SPEED_TOL)
         if not p.converged and state is not first:
             p = solve_amplitude(model, balance, float(a), first, reference=ref, tol=tol,
-                                max_iter=max_iter, speed_bounds=(lo, hi))
+                                max_iter=max_iter, speed_bounds=(lo, hi), speed_tol=SPEED_TOL)
         if p.converged and p.state is not None:
             state = p.state
         results.append(point_result(p, (lo, hi), settings, 1))
