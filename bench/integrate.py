@@ -26,6 +26,7 @@ from numba import njit
 from scipy.integrate import solve_ivp
 from scipy.linalg import expm
 
+from _timing import best_of  # bench/_timing.py
 from railstab.numerics.integrate import integrate
 
 N_MASS = 12
@@ -33,6 +34,8 @@ K, C = 4.0e4, 2.0  # [N/m], [N s/m]
 T_END, DT_OUT = 10.0, 1e-3  # [s]
 RTOL, ATOL = 1e-6, 1e-9
 RK4_STEP = 2e-4  # [s]: stable (h w_max = 0.08) and accurate for w_max = 2 sqrt(k/m) ~ 400 rad/s
+#: calls per timing (the best is kept)
+REPEAT = 5
 
 
 @njit(cache=True)
@@ -60,15 +63,6 @@ def chain_numpy(masses):
     return f
 
 
-def best_of(fn, repeat=5):
-    times, out = [], None
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - t0)
-    return min(times), out
-
-
 def main() -> None:
     masses = np.linspace(1.0, 2.0, N_MASS)
     params = (masses, K, C)
@@ -85,7 +79,7 @@ def main() -> None:
         t0 = time.perf_counter()
         ours(method)
         first = time.perf_counter() - t0
-        wall, r = best_of(lambda m=method: ours(m))
+        wall, r = best_of(lambda m=method: ours(m), REPEAT)
         assert r.converged, r.message
         rows[method] = {"wall_s": wall, "first_call_s": first, "n_steps": r.n_steps,
                         "n_rhs": r.n_rhs, "n_rejected": r.n_rejected,

@@ -27,6 +27,7 @@ import numba
 import numpy as np
 from numba import njit
 
+from _timing import best_of  # bench/_timing.py
 from railstab.analysis.nonlinear import Perturbation, initial_state, simulate
 from railstab.numerics.integrate import integrate_reference
 from railstab.validation.reference_rhs import reference_rhs
@@ -39,6 +40,8 @@ RTOL, ATOL = 1e-6, 1e-9
 LOOP_CALLS = 200_000
 PY_CALLS = 20_000
 TARGETS = {"coach_she_rhs_us": 10.0, "coach_10s_wall_s": 2.0, "speedup": 30.0}
+#: calls per timing (the best is kept)
+REPEAT = 3
 
 
 @njit
@@ -50,15 +53,6 @@ def _loop(x, p, n):
         vehicle_rhs(0.001 * (i & 7), x, p, d)
         acc += d[-1]
     return acc
-
-
-def best_of(fn, repeat=3):
-    times, out = [], None
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - t0)
-    return min(times), out
 
 
 def hunting_state(name: str) -> np.ndarray:
@@ -76,7 +70,7 @@ def rhs_costs() -> dict[str, dict[str, float]]:
             p = rhs_parameters(model, SPEED)
             _loop(x.copy(), p, 10)  # compile
             n = LOOP_CALLS if law == "she" else LOOP_CALLS // 20
-            wall, _ = best_of(lambda p=p, n=n, x=x: _loop(x.copy(), p, n))
+            wall, _ = best_of(lambda p=p, n=n, x=x: _loop(x.copy(), p, n), REPEAT)
             d = np.empty_like(x)
             vehicle_rhs(0.0, x, p, d)
             m = PY_CALLS if law == "she" else PY_CALLS // 10
@@ -102,7 +96,7 @@ def coach_run(first: float) -> dict[str, dict[str, float]]:
     model = load("coach")
     pert = Perturbation(0.005)
     wall, sim = best_of(lambda: simulate(model, SPEED, T_END, pert, rtol=RTOL, atol=ATOL,
-                                         dt_out=DT_OUT))
+                                         dt_out=DT_OUT), REPEAT)
     assert sim.status == "OK", sim.message
     f = reference_rhs(model, SPEED)
     x0 = initial_state(model, SPEED, pert)

@@ -27,6 +27,7 @@ import time
 from pathlib import Path
 
 import railstab
+from _timing import best_of  # bench/_timing.py
 from railstab.analysis.linear import critical_speed
 from railstab.analysis.nonlinear.runs import default_executor
 from railstab.analysis.nonlinear.search import bisection
@@ -39,15 +40,6 @@ CASES = (("coach", "coach", []), ("coach_raw", "coach", ["contact.contact_model=
 REPEAT = 3
 #: alternated runs of each whole command
 COMMAND_REPEAT = 5
-
-
-def best(fn, repeat: int = REPEAT):
-    times, out = [], None
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - t0)
-    return min(times), out
 
 
 def command_times(*commands: tuple[str, ...]) -> list[float]:
@@ -73,8 +65,8 @@ def main() -> dict:
         model = railstab.load(name, sets)
         critical_speed(model)
         quasilinear_critical_speed(model)  # warm: kernels, table, caches
-        t_lin, lin = best(lambda m=model: critical_speed(m))
-        t_ql, ql = best(lambda m=model: quasilinear_critical_speed(m))
+        t_lin, lin = best_of(lambda m=model: critical_speed(m), REPEAT)
+        t_ql, ql = best_of(lambda m=model: quasilinear_critical_speed(m), REPEAT)
         bisection(model, executor=executor, tol=5.0)  # the workers compile their kernels
         t0 = time.perf_counter()
         nl = bisection(model, executor=executor, tol=0.25)

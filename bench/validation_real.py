@@ -247,7 +247,7 @@ def _small_start(model, guess: float) -> tuple[list[dict[str, Any]], dict[str, A
                   "wall_s": time.perf_counter() - t}
 
 
-def _nonlinear(model, guess: float, v_lin: float | None) -> dict[str, Any]:
+def _nonlinear(model, guess: float) -> dict[str, Any]:
     """Ramp-down and bisection from the large start, bisection from the small one; each
     widened until it brackets."""
     from railstab.analysis.nonlinear import Perturbation, search
@@ -345,7 +345,7 @@ def run_case(task: tuple[int, tuple, str, Any]) -> dict[str, Any]:
                 nl, row["nonlinear_reused"] = nonlinear["nonlinear"], True
                 row["nonlinear_s"] = nonlinear.get("nonlinear_s")
             else:
-                nl = _nonlinear(model, guess, lin.critical_speed_ms)
+                nl = _nonlinear(model, guess)
                 row["nonlinear_s"] = time.perf_counter() - t
             row["ramp_kmh"] = _kmh(nl["ramp"]["speed_ms"])
             row["bisection_kmh"] = _kmh(nl["bisection"]["speed_ms"])

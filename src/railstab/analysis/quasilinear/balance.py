@@ -131,6 +131,18 @@ class Balance:
         self.damping = model.damping
         self.stiffness = model.stiffness
 
+    def oscillatory_eig(self, k_eq: np.ndarray, c_eq: np.ndarray
+                        ) -> tuple[np.ndarray, np.ndarray]:
+        """The oscillatory eigenpairs (Im λ > 0) of the equivalent model
+        ``M q'' + (C + c_eq) q' + (K + k_eq) q = 0``: eigenvalues [1/s] and state vectors
+        (columns, first ``n`` rows = q)."""
+        from ..linear.modes import first_order_matrix
+
+        lam, vec = np.linalg.eig(first_order_matrix(self.mass, self.damping + c_eq,
+                                                    self.stiffness + k_eq))
+        keep = lam.imag > 1e-6 * np.abs(lam)
+        return lam[keep], vec[:, keep]
+
     # ------------------------------------------------------------------ the elements
     def cycles(self, motion: Motion) -> list[Cycle]:
         """Each element's :class:`Cycle` under ``motion``."""

@@ -124,12 +124,16 @@ class FoldSearch:
     """The points of the branch solved, by amplitude, and the fold."""
 
     points: list[QuasilinearPoint] = field(default_factory=list)
-    skipped: int = 0
     #: the points stopped by the speed ceiling (their speeds only bound the branch there)
     above: list[QuasilinearPoint] = field(default_factory=list)
     fold: QuasilinearPoint | None = None
     kind: str | None = None
     message: str = ""
+
+    @property
+    def skipped(self) -> int:
+        """Number of points stopped by the speed ceiling."""
+        return len(self.above)
 
     def sorted(self) -> list[QuasilinearPoint]:
         return sorted(self.points, key=lambda p: p.amplitude)
@@ -265,7 +269,6 @@ def fold_search(model: VehicleModel, balance: Balance, start: State, a_min: floa
         if restarts and not p.converged and not p.message.startswith(ABOVE_CEILING):
             p = restart(a, st, p, one)
         if ceiling is not None and p.message.startswith(ABOVE_CEILING):
-            out.skipped += 1
             out.above.append(p)
         else:
             out.points.append(p)

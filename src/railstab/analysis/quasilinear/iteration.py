@@ -240,19 +240,15 @@ def full_pair(balance: Balance, k_eq: np.ndarray, c_eq: np.ndarray, c_v: np.ndar
     (the fallback when Newton's method loses it): the oscillatory mode most like ``shape``
     (modal assurance criterion, penalised by the move of the eigenvalue) among those in which
     the wheelsets move; on the boundary, Newton's method is then restarted from it."""
-    from ..linear.modes import first_order_matrix
-
     n = balance.n
-    lam, vec = np.linalg.eig(first_order_matrix(balance.mass, balance.damping + c_eq,
-                                                balance.stiffness + k_eq))
+    lam, vec = balance.oscillatory_eig(k_eq, c_eq)
     q = vec[:n]
-    ok = lam.imag > 1e-6 * np.abs(lam)
     mac = np.abs(np.conj(shape) @ q) ** 2 / (np.vdot(shape, shape).real *
                                              np.maximum(np.sum(np.abs(q) ** 2, axis=0), 1e-300))
     moving = np.sum(np.abs(q[balance.lateral]) ** 2, axis=0) > 1e-6 * np.sum(np.abs(q) ** 2,
                                                                                axis=0)
     score = mac - 0.5 * np.abs(lam - eigenvalue) / max(abs(eigenvalue), 1e-9)
-    score[~(ok & moving)] = -np.inf
+    score[~moving] = -np.inf
     if not np.isfinite(score).any():
         return EigenPair(shape, eigenvalue, speed, False, 0)
     j = int(np.argmax(score))
@@ -278,15 +274,12 @@ def rival_mode(balance: Balance, state: State) -> State | None:
     :func:`~railstab.analysis.linear.modes.hunting_mode_of`); the one of lowest damping ratio
     is returned.
     """
-    from ..linear.modes import HUNTING_ENERGY_SHARE, KINEMATIC_LIMIT, first_order_matrix, modes_of
+    from ..linear.modes import HUNTING_ENERGY_SHARE, KINEMATIC_LIMIT, modes_of
 
     if state.stiffness is None or state.damping is None:
         return None
     n = balance.n
-    lam, vec = np.linalg.eig(first_order_matrix(balance.mass, balance.damping + state.damping,
-                                                balance.stiffness + state.stiffness))
-    keep = lam.imag > 1e-6 * np.abs(lam)
-    lam, vec = lam[keep], vec[:, keep]
+    lam, vec = balance.oscillatory_eig(state.stiffness, state.damping)
     if lam.size < 2:
         return None
     followed = int(np.argmin(np.abs(lam - state.eigenvalue)))

@@ -162,7 +162,7 @@ def harmonic_start(model: VehicleModel, balance: Balance, state: State, speed: f
     equivalent model at ``speed`` [m/s] over a cycle of ``HARMONIC_START_AMPLITUDE`` is taken
     instead, ``HARMONIC_START_PASSES`` times from the last one (the first from ``state``'s
     shape): the describing functions of that amplitude see the average slope of the jump."""
-    from ..linear.modes import first_order_matrix, hunting_mode_of
+    from ..linear.modes import hunting_mode_of
 
     q = state.motion.amplitudes[0]
     omega = state.motion.omega
@@ -178,10 +178,8 @@ def harmonic_start(model: VehicleModel, balance: Balance, state: State, speed: f
         except ValueError:
             return found
         k_eq, c_eq, _ = balance.equivalent(faces)
-        lam, vec = np.linalg.eig(first_order_matrix(balance.mass, balance.damping + c_eq,
-                                                    balance.stiffness + k_eq))
-        keep = lam.imag > 1e-6 * np.abs(lam)
-        modes = modes_of(model, lam[keep], vec[:, keep], speed)
+        lam, vec = balance.oscillatory_eig(k_eq, c_eq)
+        modes = modes_of(model, lam, vec, speed)
         if not modes:
             return found
         mode = hunting_mode_of(modes)
