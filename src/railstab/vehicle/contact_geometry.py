@@ -137,4 +137,5 @@ def contact_element(params: dict[str, Any],
         params["linearisation_amplitude"], shear_modulus=params.get("shear_modulus"),
         spin_moment=params.get("spin_moment", True),
         lateral_creepage=params.get("lateral_creepage", "secant"),
+        wheelset_spin=params.get("wheelset_spin", "free"),
     )

@@ -27,13 +27,16 @@ from .wheel_rail import WheelRailContact
 
 @dataclass(frozen=True)
 class WheelsetDofs:
-    """Where a wheelset's (y, ψ) sit in q, and its static wheel loads [N]."""
+    """Where a wheelset's (y, ψ) sit in q, its static wheel loads [N], its applied axle
+    torque [N m] and its moment of inertia about the axle [kg m^2]."""
 
     name: str
     i_y: int
     i_psi: int
     x: float
     wheel_loads: tuple[float, float]
+    axle_torque: float = 0.0
+    spin_inertia: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -243,11 +246,14 @@ def build_model(raw: dict[str, Any], table_factory=None) -> VehicleModel:
         # the elastic contact patch at the vehicle's mean static wheel load
         contact_params = dict(contact_params, elastic_wheel_load=float(np.mean(loads)))
     surface: WheelRailContact = contact_element(contact_params, table_factory)
+    r0 = surface.rolling_radius
     wheelsets = tuple(
         WheelsetDofs(ws["name"], frames[ws["name"]].i_y, frames[ws["name"]].i_psi, ws["x"],
-                     (loads[i], loads[i]))
+                     (loads[i], loads[i]), float(ws.get("axle_torque") or 0.0),
+                     float(ws.get("spin_inertia") or SPIN_INERTIA_FACTOR * ws["mass"] * r0**2))
         for i, ws in enumerate(params["wheelsets"])
     )
+    _check_torques(wheelsets, surface)
     elements = build_elements(BuildContext(params, frames, n, wheelsets, surface))
     return VehicleModel(params["name"], params, tuple(dof_names), mass, damping, stiffness,
                         wheelsets, surface, elements)
@@ -304,6 +310,28 @@ def _check_consistency(params: dict[str, Any]) -> None:
     for cpl in params["couplings"]:
         if not set(cpl["between"]) <= ws_names:
             raise ValueError(f"couplings.{cpl['name']}.between: must name two wheelsets")
+
+
+#: default wheelset spin inertia I_y = factor m r0^2: the Manchester benchmark wheelset's
+#: 112 kg m^2 for 1813 kg at r0 = 0.46 m (Iwnicki 1998)
+SPIN_INERTIA_FACTOR = 112.0 / (1813.0 * 0.46**2)
+
+
+def _check_torques(wheelsets: tuple[WheelsetDofs, ...],
+                   surface: WheelRailContact) -> None:
+    """An axle torque needs a free or dynamic spin and must stay below half the adhesion
+    limit μ r0 (Q_L + Q_R), where the equilibrium of a rolling wheelset exists."""
+    for ws in wheelsets:
+        if ws.axle_torque == 0.0:
+            continue
+        if surface.wheelset_spin == "fixed":
+            raise ValueError(f"wheelsets.{ws.name}.axle_torque: {ws.axle_torque!r} N m needs "
+                             f"contact.wheelset_spin free or dynamic, not fixed")
+        limit = 0.5 * surface.friction * surface.rolling_radius * sum(ws.wheel_loads)
+        if not abs(ws.axle_torque) < limit:
+            raise ValueError(f"wheelsets.{ws.name}.axle_torque: {ws.axle_torque!r} N m is "
+                             f"beyond half the adhesion limit mu r0 (Q_L + Q_R) = "
+                             f"{2 * limit:.6g} N m")
 
 
 def _wheel_loads(params: dict[str, Any]) -> list[float]:

@@ -219,7 +219,8 @@ def rhs_parameters(model: VehicleModel, speed: float, irregularity_amplitude: fl
         if index != list(range(first, first + len(index))):
             raise ValueError(f"{cls.kind}: the elements of a type must be consecutive")
         z_start = model.state_offsets[first] - 2 * model.n_dof
-        groups.append(ElementGroup(first, len(index), els[first].m, z_start, cls.n_states,
+        groups.append(ElementGroup(first, len(index), els[first].m, z_start,
+                                   els[first].n_states,
                                    stack_packs(cls.Params, [els[e].pack() for e in index])))
     cols, vals, rail, track = coordinate_arrays(model)
     mp = ModelParameters(np.linalg.inv(model.mass), model.stiffness.copy(),

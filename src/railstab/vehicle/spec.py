@@ -32,6 +32,13 @@ WHEELSET = {
     "x": Field("float", default=0.0, doc="axle position along the vehicle [m]"),
     "wheel_load": Field("float", check="positive",
                         doc="static vertical load per wheel [N]; default: total weight / wheels"),
+    "axle_torque": Field("float", default=0.0,
+                         doc="applied axle torque [N m], > 0 traction, < 0 braking (a free or "
+                             "dynamic wheelset spin; below adhesion)"),
+    "spin_inertia": Field("float", check="positive",
+                          doc="wheelset moment of inertia about the axle [kg m^2] (dynamic "
+                              "spin); default 0.29 m r0^2, the Manchester benchmark "
+                              "wheelset's 112 kg m^2 for 1813 kg at r0 = 0.46 m"),
 }
 
 SPRING = {
@@ -121,6 +128,11 @@ CONTACT = {
                                   "(y'/V - psi) cos(gamma), projected on the contact plane "
                                   "as in DYTSI (cosine)"),
     "spin": Field("bool", default=True, doc="include spin creepage"),
+    "wheelset_spin": Field("str", default="free", choices=("free", "fixed", "dynamic"),
+                           doc="the wheelsets' spin: free (from the axle moment balance "
+                               "sum r Fx = torque at every instant), fixed (Omega = V/r0: a "
+                               "driven axle held at constant speed) or dynamic (the spin "
+                               "perturbation a state of time integration)"),
     "spin_moment": Field("bool", default=True,
                          doc="with spin, apply the spin moment (false: the spin creepage acts "
                              "in the lateral creep force only, as in DYTSI)"),

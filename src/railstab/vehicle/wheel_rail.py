@@ -10,15 +10,29 @@ moment).
 Effects included: rolling-radius difference (conicity), gravitational stiffness (lateral
 components of the normal forces through the contact angles), spin creepage from the contact
 angle and yaw rate, the lateral shift of the contact points (yaw lever arms), the change of
-normal load and contact ellipse with the contact angle. Neglected: the wheelset's spin-speed
-perturbation (Ω = V/r0), wheelset roll rate and gyroscopic terms, vertical load transfer, the
-vertical components of the creep forces in the normal-load balance (N = Q / cos γ), and yaw
-of the wheelset in the contact-point search.
+normal load and contact ellipse with the contact angle, and the wheelset's own spin
+(``wheelset_spin``, below). Neglected: wheelset roll rate and gyroscopic terms, vertical load
+transfer, the vertical components of the creep forces in the normal-load balance
+(N = Q / cos γ), and yaw of the wheelset in the contact-point search.
+
+The spin of the wheelset is Ω = (V/r0)(1 + β), with β the relative spin perturbation:
+
+- ``free`` (default; a trailer axle): β at every instant solves the axle's moment balance
+  ``Σ r_i F_x,i = T`` (T the applied axle torque, 0 for a trailer axle), the quasi-static limit
+  of the spin equation ``I_y Ω' = T - Σ r_i F_x,i`` (its time constant I_y V / Σ r_i² C11,i is
+  about 1 ms against a hunting period of 200 ms). On a real profile the mean rolling radius
+  (r_L + r_R)/2 rises with |y|, so a fixed Ω would load both wheels with a common longitudinal
+  creepage, as on a braked axle.
+- ``fixed``: β = 0 (Ω = V/r0), a driven axle held at the speed of the centred wheelset (the
+  classical model of Wickens' equations and of the seed paper).
+- ``dynamic``: β is a state of the wheelset, ``I_y (V/r0) β' = T - Σ r_i F_x,i`` (time
+  integration; the linear and quasilinear faces use its quasi-static limit ``free``, which
+  differs from it by the spin's lag only).
 
 Creepages (Kalker/CONTACT convention: positive creepage -> negative force on the wheel), with
 s = +1 for the left wheel (at +y) and -1 for the right wheel:
 
-    ξ = (r0 - r)/r0 - y_c ψ'/V
+    ξ = (r0 - r)/r0 - y_c ψ'/V - β r/r0
     η = (y'/V - ψ) / cos γ
     φ = -s sin(γ - s φ_w)/r0 + ψ' cos γ / V
 
@@ -32,6 +46,8 @@ Garg, V. K., Dukkipati, R. V. (1984). *Dynamics of railway vehicle systems*, Aca
 ch. 4-5 (creepages of a wheelset, normal and creep force resultants).
 Wickens, A. H. (2003). *Fundamentals of rail vehicle dynamics*, Swets & Zeitlinger, ch. 2-3.
 Kalker, J. J. (1990). *Three-dimensional elastic bodies in rolling contact*, Kluwer.
+Bigoni, D. (2011). *Curving dynamics in high speed trains*, MSc thesis, DTU (DYTSI: the
+wheelset's spin perturbation as a degree of freedom).
 """
 
 from __future__ import annotations
@@ -50,6 +66,7 @@ from ..contact import (
     kalker_coefficients_array_kernel,
     law_options,
 )
+from ..contact.laws.she import she_longitudinal_tangent
 from ..geometry.tables import (
     COL_A_LEFT,
     COL_A_RIGHT,
@@ -80,7 +97,17 @@ OUT_XI_L, OUT_ETA_L, OUT_PHI_L, OUT_XI_R, OUT_ETA_R, OUT_PHI_R = range(2, 8)
 OUT_N_L, OUT_N_R = 8, 9
 OUT_FX_L, OUT_FY_L, OUT_MZ_L, OUT_FX_R, OUT_FY_R, OUT_MZ_R = range(10, 16)
 OUT_OUTSIDE = 16
-N_OUT = 17
+#: the relative spin perturbation β [-] and the rolling moment Σ r_i F_x,i [N m] on the axle
+OUT_SPIN, OUT_ROLLING_MOMENT = 17, 18
+N_OUT = 19
+
+_SHE_ID = LAW_IDS["she"]
+#: ``wheelset_spin`` modes of the kernel
+SPIN_FIXED, SPIN_FREE, SPIN_DYNAMIC = 0, 1, 2
+SPIN_MODES = {"fixed": SPIN_FIXED, "free": SPIN_FREE, "dynamic": SPIN_DYNAMIC}
+#: iterations and relative tolerance of the moment balance Σ r F_x = T
+SPIN_ITERATIONS = 60
+SPIN_TOLERANCE = 1e-13
 
 #: reference normal load at which the ellipse semi-axes are tabulated [N]
 REFERENCE_LOAD = 1.0e5
@@ -107,9 +134,93 @@ def _row(data, y_min, dy, y, row):
 
 
 @njit(cache=True)
+def _rolling_moment(beta, law_id, r, xi0, eta, phi, normal, a, b, coef, mu, shear_modulus,
+                    opts, r0, fx, fe, mp):
+    """Σ r_i F_x,i [N m] at the spin perturbation ``beta``; fills the creep forces per wheel."""
+    total = 0.0
+    for k in range(2):
+        fx[k], fe[k], mp[k] = creep_kernel(law_id, xi0[k] - beta * r[k] / r0, eta[k], phi[k],
+                                           normal[k], a[k], b[k], mu, shear_modulus,
+                                           coef[k, 0], coef[k, 1], coef[k, 2], coef[k, 3],
+                                           opts)
+        total += r[k] * fx[k]
+    return total
+
+
+@njit(cache=True)
+def _moment_slope(beta, law_id, r, xi0, eta, phi, normal, a, b, coef, mu, shear_modulus, r0):
+    """d(Σ r F_x)/dβ [N m] of the Shen-Hedrick-Elkins law, written out."""
+    slope = 0.0
+    for k in range(2):
+        slope -= r[k] * r[k] / r0 * she_longitudinal_tangent(
+            xi0[k] - beta * r[k] / r0, eta[k], phi[k], normal[k], a[k], b[k], mu,
+            shear_modulus, coef[k, 0], coef[k, 1], coef[k, 2], coef[k, 3])
+    return slope
+
+
+@njit(cache=True)
+def free_spin(law_id, r, xi0, eta, phi, normal, a, b, coef, mu, shear_modulus, opts, r0,
+              torque, fx, fe, mp):
+    """The spin perturbation β [-] with ``Σ r_i F_x,i(β) = torque`` (a free axle); fills the
+    creep forces at the solution. Returns (β, converged); a torque beyond adhesion (no root)
+    gives converged = False.
+
+    Σ r F_x rises monotonically with β. From the Kalker (linear-law) solution: Newton steps on
+    the law's own tangent for Shen-Hedrick-Elkins, secant steps for the other laws (the first
+    on the linear slope scaled by each wheel's saturation F_x / F_x,linear), safeguarded by
+    bisection on the bracket the iterates find.
+    """
+    num = torque
+    den = 0.0
+    scale = abs(torque)
+    for k in range(2):
+        c11 = shear_modulus * a[k] * b[k] * coef[k, 0]
+        num += c11 * r[k] * xi0[k]
+        den += c11 * r[k] * r[k]
+        scale += r[k] * mu * normal[k]
+    beta = num / den * r0
+    tol = SPIN_TOLERANCE * scale
+    analytic = law_id == _SHE_ID
+    lo, hi = -1e300, 1e300
+    b_prev, g_prev = 0.0, 0.0
+    for it in range(SPIN_ITERATIONS):
+        g = _rolling_moment(beta, law_id, r, xi0, eta, phi, normal, a, b, coef, mu,
+                            shear_modulus, opts, r0, fx, fe, mp) - torque
+        if abs(g) <= tol:
+            return beta, True
+        if g < 0.0:
+            lo = max(lo, beta)
+        else:
+            hi = min(hi, beta)
+        if analytic:
+            slope = _moment_slope(beta, law_id, r, xi0, eta, phi, normal, a, b, coef, mu,
+                                  shear_modulus, r0)
+        elif it > 0 and (g - g_prev) * (beta - b_prev) > 0.0:
+            slope = (g - g_prev) / (beta - b_prev)
+        else:
+            slope = 0.0
+            for k in range(2):
+                c11 = shear_modulus * a[k] * b[k] * coef[k, 0]
+                lin = -c11 * (xi0[k] - beta * r[k] / r0)
+                ratio = fx[k] / lin if abs(lin) > 1e-12 * mu * normal[k] else 1.0
+                slope += min(max(ratio, 1e-3), 1.0) * c11 * r[k] * r[k] / r0
+        step = -g / slope if slope > 0.0 else -g * r0 / den
+        b_prev, g_prev = beta, g
+        nxt = beta + step
+        if lo > -1e300 and hi < 1e300:
+            if not (lo < nxt < hi):
+                nxt = 0.5 * (lo + hi)  # bisection on the bracket
+            if hi - lo <= 1e-15 * (1.0 + abs(beta)):
+                return beta, True
+        beta = nxt
+    return beta, False
+
+
+@njit(cache=True)
 def wheelset_contact_kernel(y, psi, vy, vpsi, speed, data, y_min, dy, q_left, q_right, r0,
                             law_id, mu, shear_modulus, opts, spin_on, gravity_on, out,
-                            spin_moment_on=True, cosine_creepage=False):
+                            spin_moment_on=True, cosine_creepage=False, spin_mode=SPIN_FIXED,
+                            torque=0.0, spin_state=0.0):
     """Contact forces on one wheelset; fills ``out`` (layout ``OUT_*``) [N, N m, -, 1/m].
 
     Parameters are SI: y [m], psi [rad], vy [m/s], vpsi [rad/s], speed [m/s], wheel loads
@@ -117,12 +228,25 @@ def wheelset_contact_kernel(y, psi, vy, vpsi, speed, data, y_min, dy, q_left, q_
     ``spin_moment_on = False`` keeps the spin creepage in the lateral force but drops the spin
     moment (DYTSI's contact); ``cosine_creepage = True`` projects the lateral slip on the
     contact plane, η = (y'/V - ψ) cos γ (DYTSI), instead of η = (y'/V - ψ) / cos γ.
+    ``spin_mode``: ``SPIN_FIXED`` (β = 0), ``SPIN_FREE`` (β from ``Σ r F_x = torque`` [N m]),
+    ``SPIN_DYNAMIC`` (β = ``spin_state``, the wheelset's state); ``out[OUT_SPIN]`` is β and
+    ``out[OUT_ROLLING_MOMENT]`` is Σ r F_x [N m]. A free spin that does not converge (a torque
+    beyond adhesion) sets ``out[OUT_SPIN]`` to NaN.
     """
     row = np.empty(N_DATA)
     out[OUT_OUTSIDE] = _row(data, y_min, dy, y, row)
     roll = row[ROLL]
-    fy_total = 0.0
-    mz_total = 0.0
+    rr = np.empty(2)
+    xi0 = np.empty(2)
+    eta = np.empty(2)
+    phi = np.empty(2)
+    normal = np.empty(2)
+    a = np.empty(2)
+    b = np.empty(2)
+    coef = np.empty((2, 4))
+    cgs = np.empty(2)
+    sgs = np.empty(2)
+    ycs = np.empty(2)
     for side in range(2):
         if side == 0:
             s, r, gam, yc, a1, b1, c0, q = 1.0, row[R_L], row[G_L], row[YC_L], row[A1_L], \
@@ -133,56 +257,85 @@ def wheelset_contact_kernel(y, psi, vy, vpsi, speed, data, y_min, dy, q_left, q_
                 row[B1_R], C_R, q_right
             nf = row[NF_R]
         cg = math.cos(gam)
-        sg = math.sin(gam)
-        normal = q * nf if nf > 0.0 else q / cg
-        scale = (normal / REFERENCE_LOAD) ** (1.0 / 3.0)
-        a = a1 * scale
-        b = b1 * scale
-        xi = (r0 - r) / r0 - yc * vpsi / speed
-        eta = (vy / speed - psi) * cg if cosine_creepage else (vy / speed - psi) / cg
-        phi = 0.0
+        cgs[side] = cg
+        sgs[side] = math.sin(gam)
+        ycs[side] = yc
+        rr[side] = r
+        normal[side] = q * nf if nf > 0.0 else q / cg
+        scale = (normal[side] / REFERENCE_LOAD) ** (1.0 / 3.0)
+        a[side] = a1 * scale
+        b[side] = b1 * scale
+        xi0[side] = (r0 - r) / r0 - yc * vpsi / speed
+        eta[side] = (vy / speed - psi) * cg if cosine_creepage else (vy / speed - psi) / cg
+        phi[side] = 0.0
         if spin_on:
-            phi = vpsi * cg / speed - s * math.sin(gam - s * roll) / r0
-        fx, fe, mp = creep_kernel(law_id, xi, eta, phi, normal, a, b, mu, shear_modulus,
-                                  row[c0], row[c0 + 1], row[c0 + 2], row[c0 + 3], opts)
-        if not (spin_on and spin_moment_on):
-            mp = 0.0
-        fy_total += -s * normal * sg * gravity_on + fe * cg
-        mz_total += -yc * fx + mp * cg
+            phi[side] = vpsi * cg / speed - s * math.sin(gam - s * roll) / r0
+        for k in range(4):
+            coef[side, k] = row[c0 + k]
+    fx = np.empty(2)
+    fe = np.empty(2)
+    mp = np.empty(2)
+    beta = 0.0
+    if spin_mode == SPIN_FREE:
+        beta, ok = free_spin(law_id, rr, xi0, eta, phi, normal, a, b, coef, mu, shear_modulus,
+                             opts, r0, torque, fx, fe, mp)
+        if not ok:
+            beta = math.nan
+    else:
+        if spin_mode == SPIN_DYNAMIC:
+            beta = spin_state
+        _rolling_moment(beta, law_id, rr, xi0, eta, phi, normal, a, b, coef, mu,
+                        shear_modulus, opts, r0, fx, fe, mp)
+    fy_total = 0.0
+    mz_total = 0.0
+    moment = 0.0
+    for side in range(2):
+        s = 1.0 if side == 0 else -1.0
+        m_phi = mp[side] if (spin_on and spin_moment_on) else 0.0
+        fy_total += -s * normal[side] * sgs[side] * gravity_on + fe[side] * cgs[side]
+        mz_total += -ycs[side] * fx[side] + m_phi * cgs[side]
+        moment += rr[side] * fx[side]
         base = 3 * side
-        out[OUT_XI_L + base] = xi
-        out[OUT_ETA_L + base] = eta
-        out[OUT_PHI_L + base] = phi
-        out[OUT_N_L + side] = normal
-        out[OUT_FX_L + base] = fx
-        out[OUT_FY_L + base] = fe
-        out[OUT_MZ_L + base] = mp
+        out[OUT_XI_L + base] = xi0[side] - beta * rr[side] / r0
+        out[OUT_ETA_L + base] = eta[side]
+        out[OUT_PHI_L + base] = phi[side]
+        out[OUT_N_L + side] = normal[side]
+        out[OUT_FX_L + base] = fx[side]
+        out[OUT_FY_L + base] = fe[side]
+        out[OUT_MZ_L + base] = m_phi
     out[OUT_FY] = fy_total
     out[OUT_MZ] = mz_total
+    out[OUT_SPIN] = beta
+    out[OUT_ROLLING_MOMENT] = moment
 
 
 @njit(cache=True)
 def wheelset_contact_many(y, psi, vy, vpsi, speed, data, y_min, dy, q_left, q_right, r0,
                           law_id, mu, shear_modulus, opts, spin_on, gravity_on,
-                          spin_moment_on=True, cosine_creepage=False):
-    """Vectorised :func:`wheelset_contact_kernel` over arrays of states; returns (n, N_OUT)."""
+                          spin_moment_on=True, cosine_creepage=False, spin_mode=SPIN_FIXED,
+                          torque=0.0):
+    """Vectorised :func:`wheelset_contact_kernel` over arrays of states; returns (n, N_OUT)
+    (``spin_mode`` fixed or free)."""
     n = y.shape[0]
     result = np.empty((n, N_OUT))
     for i in range(n):
         wheelset_contact_kernel(y[i], psi[i], vy[i], vpsi[i], speed, data, y_min, dy, q_left,
                                 q_right, r0, law_id, mu, shear_modulus, opts, spin_on,
-                                gravity_on, result[i], spin_moment_on, cosine_creepage)
+                                gravity_on, result[i], spin_moment_on, cosine_creepage,
+                                spin_mode, torque)
     return result
 
 
 @njit(cache=True)
 def contact_force_harmonics(y, psi, vy, vpsi, speed, data, y_min, dy, loads, r0, law_id, mu,
-                            shear_modulus, opts, spin_on, gravity_on, basis):
+                            shear_modulus, opts, spin_on, gravity_on, basis, spin_mode,
+                            torques):
     """Harmonics of the element force ``f = -(F_y, M_z)`` of k wheelsets over a cycle.
 
     ``y``, ``psi``, ``vy``, ``vpsi``: (k, P) samples [m, rad, m/s, rad/s] at the cycle's phases;
     ``loads`` (k, 2) static wheel loads [N]; ``basis`` (H + 1, P) complex projection onto the
-    harmonics 0 … H (see ``elements.base.harmonics_of``). Returns (k, H + 1, 2) complex.
+    harmonics 0 … H (see ``elements.base.harmonics_of``); ``spin_mode`` fixed or free and
+    ``torques`` (k,) the axle torques [N m]. Returns (k, H + 1, 2) complex.
     """
     k = y.shape[0]
     p = y.shape[1]
@@ -193,7 +346,8 @@ def contact_force_harmonics(y, psi, vy, vpsi, speed, data, y_min, dy, loads, r0,
         for i in range(p):
             wheelset_contact_kernel(y[j, i], psi[j, i], vy[j, i], vpsi[j, i], speed, data,
                                     y_min, dy, loads[j, 0], loads[j, 1], r0, law_id, mu,
-                                    shear_modulus, opts, spin_on, gravity_on, res)
+                                    shear_modulus, opts, spin_on, gravity_on, res, True,
+                                    False, spin_mode, torques[j])
             fy = -res[OUT_FY]
             mz = -res[OUT_MZ]
             for m in range(h):
@@ -313,6 +467,10 @@ class WheelRailContact:
     spin_moment : bool
         With ``spin``, whether the spin moment is applied (``False``: the spin creepage acts
         in the lateral force only, as in DYTSI's contact).
+    wheelset_spin : str
+        ``free`` (β from the axle's moment balance, a trailer or driven axle), ``fixed``
+        (Ω = V / rolling_radius) or ``dynamic`` (β a state of time integration; the forces
+        face here, used by the quasilinear method, takes its quasi-static limit ``free``).
     linearisation : str
         ``"derivative"`` (central difference of the table at y = 0 over ± ``half_width``) or
         ``"harmonic"`` (first-harmonic slopes at ``amplitude``) for the Taylor face.
@@ -334,10 +492,21 @@ class WheelRailContact:
     amplitude: float
     spin_moment: bool = True
     lateral_creepage: str = "secant"
+    wheelset_spin: str = "free"
 
     @property
     def law_id(self) -> int:
         return LAW_IDS[self.law]
+
+    @property
+    def spin_mode(self) -> int:
+        """The kernel's mode of the wheelset spin (``SPIN_*``)."""
+        return SPIN_MODES[self.wheelset_spin]
+
+    @property
+    def quasi_static_spin_mode(self) -> int:
+        """The spin mode of the stateless faces: ``dynamic`` becomes its limit ``free``."""
+        return SPIN_FREE if self.wheelset_spin == "dynamic" else self.spin_mode
 
     @property
     def y_range(self) -> tuple[float, float]:
@@ -346,12 +515,14 @@ class WheelRailContact:
         return self.table.y_min, self.table.y_min + (n - 1) * self.table.dy
 
     # ---------------------------------------------------------------- forces face
-    def forces(self, y, psi, vy, vpsi, speed: float, wheel_loads: tuple[float, float]
-               ) -> np.ndarray:
+    def forces(self, y, psi, vy, vpsi, speed: float, wheel_loads: tuple[float, float],
+               torque: float = 0.0) -> np.ndarray:
         """Exact contact quantities for arrays of wheelset states; shape (n, N_OUT).
 
         Columns: ``OUT_FY`` lateral force [N], ``OUT_MZ`` yaw moment [N m] on the wheelset,
-        creepages, normal loads and creep forces per wheel (see the ``OUT_*`` constants).
+        creepages, normal loads and creep forces per wheel, the spin perturbation β and the
+        rolling moment Σ r F_x (see the ``OUT_*`` constants). ``torque`` [N m] is the axle
+        torque of a free spin (:attr:`quasi_static_spin_mode`).
         """
         arrays = [np.atleast_1d(np.asarray(v, dtype=float)) for v in (y, psi, vy, vpsi)]
         arrays = np.broadcast_arrays(*arrays)
@@ -360,7 +531,7 @@ class WheelRailContact:
             self.table.y_min, self.table.dy, float(wheel_loads[0]), float(wheel_loads[1]),
             self.rolling_radius, self.law_id, self.friction, self.shear_modulus, self.options,
             self.spin, 1.0 if self.gravitational_stiffness else 0.0, self.spin_moment,
-            self.lateral_creepage == "cosine",
+            self.lateral_creepage == "cosine", self.quasi_static_spin_mode, float(torque),
         )
 
     # ---------------------------------------------------------------- taylor face
@@ -420,11 +591,15 @@ def make_contact(table: ContactTable, law: str, friction: float, young_modulus: 
                  poisson_ratio: float, spin: bool, gravitational_stiffness: bool,
                  linearisation: str, half_width: float, amplitude: float,
                  shear_modulus: float | None = None, spin_moment: bool = True,
-                 lateral_creepage: str = "secant", **law_kwargs
+                 lateral_creepage: str = "secant", wheelset_spin: str = "free", **law_kwargs
                  ) -> WheelRailContact:
     """Build the contact surface from a contact table and the contact parameters (SI); the
     rolling radius is the table's centred one (see the class). ``shear_modulus`` [Pa]
-    overrides the combined G = E / (2 (1 + ν)) of the creep law (``None``: that value)."""
+    overrides the combined G = E / (2 (1 + ν)) of the creep law (``None``: that value);
+    ``wheelset_spin`` is ``free``, ``fixed`` or ``dynamic`` (see the module docstring)."""
+    if wheelset_spin not in SPIN_MODES:
+        raise ValueError(f"contact.wheelset_spin: must be one of {sorted(SPIN_MODES)}, got "
+                         f"{wheelset_spin!r}")
     shear = (young_modulus / (2.0 * (1.0 + poisson_ratio)) if shear_modulus is None
              else float(shear_modulus))
     data = build_element_data(table, young_modulus, poisson_ratio)
@@ -438,5 +613,5 @@ def make_contact(table: ContactTable, law: str, friction: float, young_modulus: 
         poisson_ratio=poisson_ratio, rolling_radius=rolling_radius, spin=spin,
         gravitational_stiffness=gravitational_stiffness, linearisation=linearisation,
         half_width=half_width, amplitude=amplitude, spin_moment=spin_moment,
-        lateral_creepage=lateral_creepage,
+        lateral_creepage=lateral_creepage, wheelset_spin=wheelset_spin,
     )

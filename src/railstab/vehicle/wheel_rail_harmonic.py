@@ -84,7 +84,7 @@ def paper_coefficients(out: np.ndarray, spin: bool) -> dict[str, Any]:
 
 
 def contact_first_harmonic(element: WheelRailContact, wheel_loads: tuple[float, float],
-                           cycle: Cycle, taylor: Any) -> HarmonicFace:
+                           cycle: Cycle, taylor: Any, torque: float = 0.0) -> HarmonicFace:
     """The exact describing function of one wheelset's contact over ``cycle`` (SI; see the
     module docstring).
 
@@ -98,6 +98,10 @@ def contact_first_harmonic(element: WheelRailContact, wheel_loads: tuple[float, 
         The wheelset's (y, ψ) over one cycle (ω > 0, the speed [m/s], P samples, û).
     taylor : TaylorFace
         The element's Taylor face (the base of the rank-one update).
+    torque : float
+        Axle torque [N m] of a free spin. The spin perturbation follows the moment balance at
+        every instant of the cycle (the kernel's), so on a half-wave symmetric cycle it has
+        the even harmonics of the radii: a mean and a 2nd harmonic.
 
     Returns
     -------
@@ -113,7 +117,7 @@ def contact_first_harmonic(element: WheelRailContact, wheel_loads: tuple[float, 
     """
     _check_reach(element, cycle.u[:, 0])
     out = element.forces(cycle.u[:, 0], cycle.u[:, 1], cycle.u_dot[:, 0], cycle.u_dot[:, 1],
-                         cycle.speed, wheel_loads)
+                         cycle.speed, wheel_loads, torque)
 
     def report() -> dict[str, Any]:
         coefficients = paper_coefficients(out, element.spin)
@@ -150,8 +154,9 @@ def contact_first_harmonic_group(elements: list[Any], cycles: list[Cycle]
         np.ascontiguousarray(ud[:, :, 0]), np.ascontiguousarray(ud[:, :, 1]), float(speed),
         sf.data, float(sf.table.y_min), float(sf.table.dy), loads, float(sf.rolling_radius),
         int(sf.law_id), float(sf.friction), float(sf.shear_modulus), sf.options, bool(sf.spin),
-        1.0 if sf.gravitational_stiffness else 0.0, harmonic_basis(cycles[0].points,
-                                                                     HIGHEST_HARMONIC))
+        1.0 if sf.gravitational_stiffness else 0.0,
+        harmonic_basis(cycles[0].points, HIGHEST_HARMONIC), sf.quasi_static_spin_mode,
+        np.array([el.axle_torque for el in elements], dtype=float))
     faces = []
     for j, (el, c) in enumerate(zip(elements, cycles, strict=True)):
         n = rank_one_stiffness(el.taylor().complex_stiffness(omega, speed), c.u_hat, fh[j, 1])
@@ -167,7 +172,7 @@ def _const(x: np.ndarray):
 def _reporter(el: Any, c: Cycle):
     def report() -> dict[str, Any]:
         out = el.surface.forces(c.u[:, 0], c.u[:, 1], c.u_dot[:, 0], c.u_dot[:, 1], c.speed,
-                                el.wheel_loads)
+                                el.wheel_loads, el.axle_torque)
         coefficients = paper_coefficients(out, el.surface.spin)
         coefficients["lateral_amplitude_m"] = float(abs(c.u_hat[0]))
         return coefficients

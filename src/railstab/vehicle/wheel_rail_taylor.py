@@ -44,10 +44,12 @@ from .wheel_rail import (
     G_R,
     NF_L,
     NF_R,
+    OUT_SPIN,
     R_L,
     R_R,
     REFERENCE_LOAD,
     ROLL,
+    SPIN_FREE,
     YC_L,
     YC_R,
 )
@@ -85,11 +87,28 @@ def law_partials(element: WheelRailContact, u: np.ndarray) -> np.ndarray:
 
 
 @lru_cache(maxsize=256)
-def equilibrium_law(element: WheelRailContact, load: float, side: int
-                     ) -> tuple[np.ndarray, np.ndarray]:
-    """Law forces and partial derivatives at one wheel's equilibrium (memoised per element)."""
+def equilibrium_law(element: WheelRailContact, load: float, side: int, beta: float = 0.0
+                    ) -> tuple[np.ndarray, np.ndarray]:
+    """Law forces and partial derivatives at one wheel's equilibrium, the wheelset spinning
+    at the relative spin perturbation ``beta`` (memoised per element)."""
     u = equilibrium_inputs(element, load, side)
+    u[0] -= beta * element.rows(np.array([0.0]))[0, R_L if side == 0 else R_R] / \
+        element.rolling_radius
     return _law(element, u), law_partials(element, u)
+
+
+@lru_cache(maxsize=256)
+def equilibrium_spin(element: WheelRailContact, wheel_loads: tuple[float, float],
+                     torque: float) -> float:
+    """The spin perturbation β [-] of the centred wheelset under the axle ``torque`` [N m]
+    (0 for a fixed spin; the moment balance of the kernel for a free or dynamic one)."""
+    if element.quasi_static_spin_mode != SPIN_FREE:
+        return 0.0
+    out = element.forces(0.0, 0.0, 0.0, 0.0, 1.0, wheel_loads, torque)[0]
+    if not np.isfinite(out[OUT_SPIN]):
+        raise ValueError(f"axle_torque: {torque!r} N m has no rolling equilibrium (beyond "
+                         f"adhesion)")
+    return float(out[OUT_SPIN])
 
 
 def derivative_sampler(half_width: float) -> tuple[np.ndarray, np.ndarray]:
@@ -155,9 +174,16 @@ def contact_jacobian(element: WheelRailContact, speed: float,
                      wheel_loads: tuple[float, float],
                      sampler: tuple[np.ndarray, np.ndarray] | None = None,
                      law_scale: np.ndarray | None = None,
-                     functions: tuple[dict[str, np.ndarray], dict[str, np.ndarray]] | None = None
-                     ) -> tuple[np.ndarray, np.ndarray]:
+                     functions: tuple[dict[str, np.ndarray], dict[str, np.ndarray]] | None = None,
+                     torque: float = 0.0, spin_state: bool = False
+                     ) -> tuple[np.ndarray, ...]:
     """(K, C) 2x2 with ``(F_y, M_z) ≈ -K (y, ψ) - C (y', ψ')`` about the centred equilibrium.
+
+    With a free spin the spin perturbation β follows the moment balance ``Σ r F_x = T`` to
+    first order, ``dβ = -(∂g/∂q) dq / (∂g/∂β)`` (g = Σ r_i F_x,i), and enters K and C through
+    ``∂(F_y, M_z)/∂β``. With ``spin_state`` β is kept as a state instead: the function returns
+    ``(K, C, G_q, G_beta, D)`` with G_q (4,) = ∂g/∂(y, ψ, y', ψ') [N m per unit], G_beta =
+    ∂g/∂β [N m] and D (2,) = ∂(F_y, M_z)/∂β [N, N m].
 
     Parameters
     ----------
@@ -176,6 +202,10 @@ def contact_jacobian(element: WheelRailContact, speed: float,
     functions : (dict, dict), optional
         :func:`side_functions` of the left and right wheel already evaluated at the
         sampler's points (saves their evaluation).
+    torque : float
+        Axle torque [N m] (free or dynamic spin).
+    spin_state : bool
+        Return the spin's partial derivatives instead of eliminating β (dynamic spin).
     """
     if sampler is None:
         sampler = (derivative_sampler(element.half_width) if element.linearisation ==
@@ -183,22 +213,30 @@ def contact_jacobian(element: WheelRailContact, speed: float,
     ys, weights = sampler
     rows = element.rows(ys) if functions is None else None
     v = float(speed)
+    free = element.quasi_static_spin_mode == SPIN_FREE
+    beta = equilibrium_spin(element, tuple(map(float, wheel_loads)), float(torque))
+    r_ref = element.rolling_radius
     grad = np.zeros((2, 4))  # d(F_y, M_z)/d(y, ψ, y', ψ')
+    g_q = np.zeros(4)  # d(Σ r F_x)/d(y, ψ, y', ψ')
+    g_beta = 0.0
+    d_beta = np.zeros(2)  # d(F_y, M_z)/dβ
     for side in (0, 1):
         q = wheel_loads[side]
         value = _equilibrium_functions(element, q, side)
         fs = side_functions(element, rows, q, side) if functions is None else functions[side]
         slope = {k: float(weights @ a) for k, a in fs.items()}
         cg, yc = value["cos"], value["yc"]
+        radius = r_ref * (1.0 - value["u0"])
         du = np.zeros((N_INPUTS, 4))
         for k in range(N_INPUTS):
             du[k, 0] = slope[f"u{k}"]
+        du[0, 0] *= 1.0 + beta  # ξ = (r0 - r)/r0 - β r/r0
         du[0, 3] = -yc / v
         proj = cg if element.lateral_creepage == "cosine" else 1.0 / cg
         du[1, 1] = -proj
         du[1, 2] = proj / v
         du[2, 3] = cg / v if element.spin else 0.0
-        forces, partials = equilibrium_law(element, q, side)
+        forces, partials = equilibrium_law(element, q, side, beta)
         if law_scale is not None:
             partials = partials * np.asarray(law_scale)[side][:, None]
         dforces = partials @ du  # 3 x 4
@@ -206,10 +244,23 @@ def contact_jacobian(element: WheelRailContact, speed: float,
         if not (element.spin and element.spin_moment):
             dforces[2] = 0.0
             mp = 0.0
+        # the spin perturbation enters ξ as -β r / r0
+        dforces_beta = partials[:, 0] * (-radius / r_ref)
+        if not (element.spin and element.spin_moment):
+            dforces_beta[2] = 0.0
         # F_y = -s N sin γ + F_η cos γ = grav(y) + F_η cos γ
         grad[0] += dforces[1] * cg
         grad[0, 0] += slope["grav"] + fe * slope["cos"]
         # M_z = -y_c F_ξ + M_φ cos γ
         grad[1] += -yc * dforces[0] + dforces[2] * cg
         grad[1, 0] += -slope["yc"] * fx + mp * slope["cos"]
+        d_beta += (dforces_beta[1] * cg, -yc * dforces_beta[0] + dforces_beta[2] * cg)
+        # g = Σ r F_x, r = r0 (1 - u0)
+        g_q += radius * dforces[0]
+        g_q[0] += -r_ref * slope["u0"] * fx
+        g_beta += radius * dforces_beta[0]
+    if spin_state:
+        return -grad[:, :2], -grad[:, 2:], g_q, g_beta, d_beta
+    if free and g_beta != 0.0:
+        grad -= np.outer(d_beta, g_q / g_beta)
     return -grad[:, :2], -grad[:, 2:]

@@ -54,9 +54,10 @@ def state_matrix(model: VehicleModel, speed: float) -> np.ndarray:
         if np.any(face.damping) or np.any(face.damping_per_speed):
             c_full += t.T @ face.damping_at(speed) @ t
         a[n:2 * n, z] = -minv @ (t.T @ face.output_matrix)  # the element pulls on the bodies
-        a[z, :n] = face.input_matrix @ t
-        a[z, n:2 * n] = face.input_rate_matrix @ t
-        a[z, z] = face.state_matrix
+        a_z, b_z, b_rz = face.state_equation(speed)
+        a[z, :n] = b_z @ t
+        a[z, n:2 * n] = b_rz @ t
+        a[z, z] = a_z
     a[:n, n:2 * n] = np.eye(n)
     a[n:2 * n, :n] = -minv @ k_full
     a[n:2 * n, n:2 * n] = -minv @ c_full

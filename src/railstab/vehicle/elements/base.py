@@ -67,7 +67,10 @@ class TaylorFace:
     the contact scales exactly as 1/V, so a model caches it once and divides by the speed),
     ``D`` = ``output_matrix`` (m, s), ``A`` = ``state_matrix`` (s, s), ``B`` = ``input_matrix``
     (s, m), ``B_r`` = ``input_rate_matrix`` (s, m). Elements without internal states have
-    s = 0.
+    s = 0. With ``states_per_speed`` the state equation scales with the speed as
+    ``z' ≈ (A z + B u) / V + B_r u' / V²`` (the spin of a wheelset: its rate is the moment
+    balance over I_y V / r0, and the creepages carry u' / V); :meth:`state_equation` gives
+    the matrices at a speed.
     """
 
     stiffness: np.ndarray
@@ -77,11 +80,12 @@ class TaylorFace:
     input_matrix: np.ndarray
     input_rate_matrix: np.ndarray
     output_matrix: np.ndarray
+    states_per_speed: bool = False
 
     @classmethod
     def of(cls, stiffness: Any, damping: Any = 0.0, damping_per_speed: Any = 0.0, *,
            state_matrix: Any = None, input_matrix: Any = None, input_rate_matrix: Any = None,
-           output_matrix: Any = None) -> TaylorFace:
+           output_matrix: Any = None, states_per_speed: bool = False) -> TaylorFace:
         """Build a face from (m, m) matrices or, for m = 1, numbers; the state parts default to
         none (s = 0)."""
         k = np.atleast_2d(np.asarray(stiffness, dtype=float))
@@ -100,7 +104,7 @@ class TaylorFace:
 
         return cls(k, square(damping), square(damping_per_speed), a_s,
                    block(input_matrix, (s, m)), block(input_rate_matrix, (s, m)),
-                   block(output_matrix, (m, s)))
+                   block(output_matrix, (m, s)), bool(states_per_speed))
 
     @property
     def n_states(self) -> int:
@@ -110,13 +114,21 @@ class TaylorFace:
         """``C + C_V / V`` [N s/m ...] at ``speed`` [m/s]."""
         return self.damping + self.damping_per_speed / float(speed)
 
+    def state_equation(self, speed: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(A, B, B_r)`` of ``z' ≈ A z + B u + B_r u'`` at ``speed`` [m/s]."""
+        if not self.states_per_speed:
+            return self.state_matrix, self.input_matrix, self.input_rate_matrix
+        v = float(speed)
+        return self.state_matrix / v, self.input_matrix / v, self.input_rate_matrix / v**2
+
     def complex_stiffness(self, omega: float, speed: float) -> np.ndarray:
         """The face's complex stiffness ``N(ω) = K + iω C(V) + D (iω I - A)⁻¹ (B + iω B_r)``
         (m, m) for harmonic motion at ``omega`` [rad/s] (the internal states eliminated)."""
         n = self.stiffness + 1j * omega * self.damping_at(speed)
         if self.n_states:
-            resolvent = np.linalg.solve(1j * omega * np.eye(self.n_states) - self.state_matrix,
-                                        self.input_matrix + 1j * omega * self.input_rate_matrix)
+            a, b, b_r = self.state_equation(speed)
+            resolvent = np.linalg.solve(1j * omega * np.eye(self.n_states) - a,
+                                        b + 1j * omega * b_r)
             n = n + self.output_matrix @ resolvent
         return n
 

@@ -28,6 +28,7 @@ Kalker, J. J. (1990). *Three-dimensional elastic bodies in rolling contact*, Klu
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 from functools import cached_property, lru_cache
@@ -57,6 +58,10 @@ from ..wheel_rail import (
     N_OUT,
     OUT_FY,
     OUT_MZ,
+    OUT_ROLLING_MOMENT,
+    OUT_SPIN,
+    SPIN_DYNAMIC,
+    SPIN_FREE,
     WheelRailContact,
     table_wheel_load,
     uses_table_normal_load,
@@ -88,20 +93,30 @@ class ContactParams(NamedTuple):
     gravity: float = 0.0
     spin_moment: bool = True
     cosine_creepage: bool = False
+    spin_mode: int = 0
+    torque: float = 0.0
+    spin_gain: float = 0.0
 
 
 @njit(cache=True)
 def contact_kernel(p, u, u_dot, z, speed, f, z_dot):
-    """Contact forces of a group of wheelsets: f = -(F_y, M_z) of ``wheelset_contact_kernel``."""
+    """Contact forces of a group of wheelsets: f = -(F_y, M_z) of ``wheelset_contact_kernel``;
+    with a dynamic spin, the spin perturbation β = z and its rate
+    ``β' = (r0 / (I_y V)) (T - Σ r F_x)`` (``spin_gain`` = r0 / I_y)."""
     out = np.empty(N_OUT)
     for i in range(u.shape[0]):
         e = p.scalars[i]
+        dynamic = e.spin_mode == SPIN_DYNAMIC
+        beta = z[i, 0] if dynamic else 0.0
         wheelset_contact_kernel(u[i, 0], u[i, 1], u_dot[i, 0], u_dot[i, 1], speed, p.data[i],
                                 e.y_min, e.dy, e.q_left, e.q_right, e.rolling_radius, e.law_id,
                                 e.friction, e.shear_modulus, p.options[i], e.spin, e.gravity,
-                                out, e.spin_moment, e.cosine_creepage)
+                                out, e.spin_moment, e.cosine_creepage, e.spin_mode, e.torque,
+                                beta)
         f[i, 0] = -out[OUT_FY]
         f[i, 1] = -out[OUT_MZ]
+        if dynamic:
+            z_dot[i, 0] = e.spin_gain / speed * (e.torque - out[OUT_ROLLING_MOMENT])
 
 
 @lru_cache(maxsize=64)
@@ -178,6 +193,10 @@ class WheelsetContact(NonlinearElement):
         The contact geometry and creep law, shared by the wheelsets of a vehicle.
     wheel_loads : (float, float)
         Static loads of the left and right wheel [N].
+    axle_torque : float
+        Applied axle torque T [N m] (> 0 traction), with a free or dynamic spin.
+    spin_inertia : float
+        Moment of inertia of the wheelset about its axle I_y [kg m^2] (dynamic spin).
     """
 
     kind = "contact"
@@ -191,6 +210,13 @@ class WheelsetContact(NonlinearElement):
     track_wheelset: int | None
     surface: WheelRailContact
     wheel_loads: tuple[float, float]
+    axle_torque: float = 0.0
+    spin_inertia: float = 0.0
+
+    @property
+    def n_states(self) -> int:  # type: ignore[override]
+        """One state, the spin perturbation β [-], with a dynamic spin; none otherwise."""
+        return 1 if self.surface.wheelset_spin == "dynamic" else 0
 
     @classmethod
     def claims(cls, item: dict[str, Any]) -> bool:
@@ -203,7 +229,8 @@ class WheelsetContact(NonlinearElement):
             frame = context.frames[ws.name]
             t = np.array([dof_vector(frame, "y", context.n_dof),
                           dof_vector(frame, "psi", context.n_dof)])
-            out.append(cls(ws.name, t, k, context.surface, tuple(ws.wheel_loads)))
+            out.append(cls(ws.name, t, k, context.surface, tuple(ws.wheel_loads),
+                           float(ws.axle_torque), float(ws.spin_inertia)))
         return out
 
     @classmethod
@@ -230,22 +257,65 @@ class WheelsetContact(NonlinearElement):
         scale = (normal / q) ** (1.0 / 3.0)  # Hertz: a, b ~ N^(1/3)
         a, b = rows[..., 4] * scale, rows[..., 5] * scale
         vpsi = v[:, 1:2]
-        xi = (r0 - r) / r0 - yc * vpsi / speed
+        xi0 = (r0 - r) / r0 - yc * vpsi / speed
         slip = v[:, 0:1] / speed - x[:, 1:2]
         eta = slip * cg if sf.lateral_creepage == "cosine" else slip / cg
         if sf.spin:
             phi = vpsi * cg / speed - s * np.sin(gam - s * roll) / r0
         else:
-            phi = np.zeros_like(xi)
-        fx, fe, mp = self.creep(xi, eta, phi, normal, a, b, rows[..., 6], rows[..., 7],
-                                rows[..., 8], rows[..., 9])
+            phi = np.zeros_like(xi0)
+        coef = (rows[..., 6], rows[..., 7], rows[..., 8], rows[..., 9])
+
+        def law(beta):
+            return self.creep(xi0 - beta[:, None] * r / r0, eta, phi, normal, a, b, *coef)
+
+        n = x.shape[0]
+        mode = sf.spin_mode
+        if mode == SPIN_DYNAMIC:
+            beta = np.asarray(z, dtype=float).reshape(n, -1)[:, 0]
+        elif mode == SPIN_FREE:
+            beta = self._free_spin(law, xi0 * r0 / r, r, normal)
+        else:
+            beta = np.zeros(n)
+        fx, fe, mp = law(beta)
         if not (sf.spin and sf.spin_moment):
             mp = np.zeros_like(mp)
         gravity = 1.0 if sf.gravitational_stiffness else 0.0
-        f = np.empty((x.shape[0], 2))
+        f = np.empty((n, 2))
         f[:, 0] = -(-s * normal * sg * gravity + fe * cg).sum(axis=1)
         f[:, 1] = -(-yc * fx + mp * cg).sum(axis=1)
-        return f, np.zeros((x.shape[0], 0))
+        if mode != SPIN_DYNAMIC:
+            return f, np.zeros((n, 0))
+        rates = r0 / (self.spin_inertia * speed) * (self.axle_torque - (r * fx).sum(axis=1))
+        return f, rates[:, None]
+
+    def _free_spin(self, law, zero_creep, r, normal) -> np.ndarray:
+        """β (P,) with Σ r F_x = T by bisection (independent of the kernel's secant): Σ r F_x
+        rises with β; the bracket holds every wheel's zero-creepage β (T = 0) widened by the
+        torque over the axle's least longitudinal creep stiffness."""
+        mu = self.surface.friction
+        torque = self.axle_torque
+        widen = 1e-3 + 4.0 * abs(torque) / max(float(np.min(r * mu * normal.sum(axis=1)[:, None])),
+                                                1e-300)
+        lo = zero_creep.min(axis=1) - widen
+        hi = zero_creep.max(axis=1) + widen
+        for _ in range(200):
+            mid = 0.5 * (lo + hi)
+            moment = (r * law(mid)[0]).sum(axis=1) - torque
+            lo = np.where(moment < 0.0, mid, lo)
+            hi = np.where(moment < 0.0, hi, mid)
+            if np.all(hi - lo <= 1e-15 * np.maximum(1.0, np.abs(mid))):
+                break
+        return 0.5 * (lo + hi)
+
+    def relaxed_states(self, u: np.ndarray) -> np.ndarray:
+        """A dynamic spin starts in its moment balance at ``u`` (at rest: β of the free
+        spin)."""
+        if not self.n_states:
+            return np.zeros(0)
+        out = self.surface.forces(float(u[0]), float(u[1]), 0.0, 0.0, 1.0, self.wheel_loads,
+                                  self.axle_torque)[0]
+        return np.array([out[OUT_SPIN]])
 
     def creep(self, xi, eta, phi, normal, a, b, c11, c22, c23, c33):
         """Creep forces (Fx, Fy [N], Mz [N m]) on the wheel: Kalker's linear law and the
@@ -273,14 +343,25 @@ class WheelsetContact(NonlinearElement):
 
     @cached_property
     def taylor_face(self) -> TaylorFace:
-        """The Taylor face, computed once per element."""
+        """The Taylor face, computed once per element; with a dynamic spin β is its state,
+        ``β' = (r0 / (I_y V)) (T - Σ r F_x)`` linearised (``states_per_speed``)."""
         # at the centred equilibrium the creepages depend on the rates only through q'/V:
         # the Jacobian at V = 1 m/s is the damping per speed
-        k, c_v = contact_jacobian(self.surface, 1.0, self.wheel_loads)
-        return TaylorFace.of(k, 0.0, c_v)
+        if not self.n_states:
+            k, c_v = contact_jacobian(self.surface, 1.0, self.wheel_loads,
+                                      torque=self.axle_torque)
+            return TaylorFace.of(k, 0.0, c_v)
+        k, c_v, g_q, g_beta, d_beta = contact_jacobian(
+            self.surface, 1.0, self.wheel_loads, torque=self.axle_torque, spin_state=True)
+        gain = self.surface.rolling_radius / self.spin_inertia
+        return TaylorFace.of(k, 0.0, c_v, state_matrix=[[-gain * g_beta]],
+                             input_matrix=-gain * g_q[:2], input_rate_matrix=-gain * g_q[2:],
+                             output_matrix=-d_beta, states_per_speed=True)
 
     def first_harmonic(self, cycle: Cycle) -> HarmonicFace:
-        return contact_first_harmonic(self.surface, self.wheel_loads, cycle, self.taylor())
+        face = contact_first_harmonic(self.surface, self.wheel_loads, cycle, self.taylor(),
+                                      self.axle_torque)
+        return with_spin_state(self, face)
 
     @classmethod
     def first_harmonic_group(cls, elements, cycles):
@@ -290,13 +371,24 @@ class WheelsetContact(NonlinearElement):
         sf = elements[0].surface if elements else None
         if sf is not None and (not sf.spin_moment or sf.lateral_creepage != "secant"):
             return [el.first_harmonic(c) for el, c in zip(elements, cycles, strict=True)]
-        return contact_first_harmonic_group(elements, cycles)
+        return [with_spin_state(el, face) for el, face in
+                zip(elements, contact_first_harmonic_group(elements, cycles), strict=True)]
 
     def pack(self) -> ContactParams:
         sf = self.surface
+        gain = sf.rolling_radius / self.spin_inertia if self.spin_inertia > 0.0 else 0.0
         return ContactParams(sf.data, float(sf.table.y_min), float(sf.table.dy),
                              float(self.wheel_loads[0]), float(self.wheel_loads[1]),
                              float(sf.rolling_radius), int(sf.law_id), float(sf.friction),
                              float(sf.shear_modulus), sf.options, bool(sf.spin),
                              1.0 if sf.gravitational_stiffness else 0.0, bool(sf.spin_moment),
-                             sf.lateral_creepage == "cosine")
+                             sf.lateral_creepage == "cosine", int(sf.spin_mode),
+                             float(self.axle_torque), float(gain))
+
+
+def with_spin_state(element: WheelsetContact, face: HarmonicFace) -> HarmonicFace:
+    """A dynamic spin's face carries its state's first harmonic: zero, as β follows the even
+    part of the radii (its mean and 2nd harmonic) on a half-wave symmetric cycle."""
+    if not element.n_states:
+        return face
+    return dataclasses.replace(face, state_harmonics=np.zeros(1, dtype=complex))
