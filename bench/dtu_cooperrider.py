@@ -55,7 +55,9 @@ SENSITIVITIES = {
 }
 
 
-def _table_path(arg: str | None) -> Path:
+def table_path(arg: str | None) -> Path:
+    """DYTSI's RSGEO table: ``arg``, or ``dytsi/RSGEO_1o40.dat`` in ``RAILSTAB_REFERENCE`` (the
+    shared reference folder beside the project by default)."""
     if arg:
         return Path(arg)
     ref = os.environ.get("RAILSTAB_REFERENCE") or str(ROOT.parent / "shared" / "reference")
@@ -170,7 +172,7 @@ def main() -> None:
     if args.plot_only:
         res = json.loads(Path(args.plot_only).read_text())
     else:
-        table = _table_path(args.table)
+        table = table_path(args.table)
         if not table.is_file():  # third-party data, not shipped: skip as the tests do
             print(f"skipped: DYTSI's RSGEO table not found at {table} (--table PATH)")
             return

@@ -40,6 +40,7 @@ from typing import Any
 
 import numpy as np
 
+from dtu_cooperrider import table_path  # bench/dtu_cooperrider.py
 from railstab.analysis.criterion import HUNTING_AMPLITUDE
 from railstab.analysis.nonlinear import simulate
 from railstab.vehicle.load import load
@@ -132,13 +133,6 @@ def dytsi_sweep(env: dict[str, str]) -> dict[str, Any] | None:
     return json.loads(out.read_text())
 
 
-def _table_path(arg: str | None) -> Path:
-    if arg:
-        return Path(arg)
-    ref = os.environ.get("RAILSTAB_REFERENCE") or str(ROOT.parent / "shared" / "reference")
-    return Path(ref) / "dytsi" / "RSGEO_1o40.dat"
-
-
 def table_rows(res: dict[str, Any]) -> list[str]:
     """The comparison table (markdown): DYTSI as published and corrected beside railstab."""
     lines = ["| V [m/s] | DYTSI published | DYTSI gyro-corrected | "
@@ -173,22 +167,27 @@ def plot(res: dict[str, Any], path: Path) -> Path:
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.4), sharey=True)
     for ax, cols, title in ((axes[0], ("LL", "LT"), "leading bogie"),
                             (axes[1], ("TL", "TT"), "trailing bogie")):
-        for ref, label, marker in ((DYTSI_PUBLISHED, "DYTSI published", "k*"),
-                                   (DYTSI_GYROFIX, "DYTSI gyro-corrected", "r*")):
+        # one colour per code and spin; the bogie's leading wheelset filled, trailing open
+        for ref, label, color in ((DYTSI_PUBLISHED, "DYTSI published", "k"),
+                                  (DYTSI_GYROFIX, "DYTSI gyro-corrected", "r")):
             for j, w in enumerate(cols):
                 k = WHEELSETS.index(w)
-                ax.plot(list(ref), [p[k] for p in ref.values()], marker, ms=9,
-                        label=label if j == 0 else None)
-        for r, style in zip(res["railstab"], ("o-", "s--", "^:"), strict=False):
-            rows = [x for x in r["speeds"]]
+                ax.plot(list(ref), [p[k] for p in ref.values()], "*", ms=11, color=color,
+                        mfc=color if j == 0 else "none", ls="none",
+                        label=f"{label}, {w}")
+        for r, color, style in zip(res["railstab"], ("C0", "C2", "C4"), ("-", "--", ":"),
+                                   strict=False):
+            rows = r["speeds"]
             for j, w in enumerate(cols):
-                ax.plot([x["speed_ms"] for x in rows], [x["amp_mm"][w] for x in rows], style,
-                        ms=3.5, lw=1.0, label=f"railstab, spin {r['spin']}" if j == 0 else None)
-        ax.set_title(f"{title} ({', '.join(cols)})")
+                ax.plot([x["speed_ms"] for x in rows], [x["amp_mm"][w] for x in rows],
+                        marker="o", ms=3.5, lw=1.0, ls=style, color=color,
+                        mfc=color if j == 0 else "none",
+                        label=f"railstab, spin {r['spin']}, {w}")
+        ax.set_title(f"{title} ({', '.join(cols)}; filled: {cols[0]}, open: {cols[1]})")
         ax.set_xlabel("speed [m/s]")
         ax.grid(alpha=0.3)
+        ax.legend(fontsize=6.5, ncol=2)
     axes[0].set_ylabel("half peak-to-peak lateral displacement [mm]")
-    axes[0].legend(fontsize=7.5)
     fig.suptitle("DTU Cooperrider car: the nonlinear branch by DYTSI's protocol (down-sweep)")
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -206,7 +205,7 @@ def main() -> None:
     if args.plot_only:
         res = json.loads(Path(args.plot_only).read_text())
     else:
-        table = _table_path(args.table)
+        table = table_path(args.table)
         if not table.is_file():
             print(f"skipped: DYTSI's RSGEO table not found at {table} (--table PATH)")
             return

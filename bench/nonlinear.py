@@ -9,8 +9,11 @@
 3. The same problem with the plain-NumPy right-hand side (``railstab.validation.reference_rhs``)
    under ``scipy.integrate.solve_ivp`` (RK45: the same Dormand-Prince pair, same tolerances),
    and the speed-up.
+4. The 10 s coach run with each wheelset spin (``contact.wheelset_spin``: free, the default;
+   dynamic; fixed, the code before issue 19), in the same run, and the ratios to fixed.
 
-Targets (issue 5): coach rhs with SHE <= 10 µs, 10 s simulated <= 2 s wall, speed-up >= 30.
+Targets (issue 5): coach rhs with SHE <= 10 µs, 10 s simulated <= 2 s wall, speed-up >= 30;
+(issue 19) the free spin's 10 s run <= 1.5 x the fixed spin's.
 Prints a table and writes ``bench/results/nonlinear.json``.
 
 Run: ``.venv/bin/python bench/nonlinear.py``
@@ -39,7 +42,9 @@ T_END, DT_OUT = 10.0, 0.002  # [s]
 RTOL, ATOL = 1e-6, 1e-9
 LOOP_CALLS = 200_000
 PY_CALLS = 20_000
-TARGETS = {"coach_she_rhs_us": 10.0, "coach_10s_wall_s": 2.0, "speedup": 30.0}
+TARGETS = {"coach_she_rhs_us": 10.0, "coach_10s_wall_s": 2.0, "speedup": 30.0,
+           "free_over_fixed": 1.5}
+SPINS = ("free", "dynamic", "fixed")
 #: calls per timing (the best is kept)
 REPEAT = 3
 
@@ -118,10 +123,27 @@ def coach_run(first: float) -> dict[str, dict[str, float]]:
     }
 
 
+def spin_runs() -> dict[str, dict[str, float]]:
+    """10 s of coach motion with each wheelset spin (best of REPEAT, compile excluded)."""
+    out = {}
+    pert = Perturbation(0.005)
+    for spin in SPINS:
+        model = load("coach", [f"contact.wheelset_spin={spin}"])
+        simulate(model, SPEED, 0.2, pert)  # compile
+        wall, sim = best_of(lambda m=model: simulate(m, SPEED, T_END, pert, rtol=RTOL,
+                                                     atol=ATOL, dt_out=DT_OUT), REPEAT)
+        out[spin] = {"wall_s": wall, "n_rhs": sim.n_rhs,
+                     "amplitude_m": sim.classification.amplitude}
+    for spin in SPINS:
+        out[spin]["over_fixed"] = out[spin]["wall_s"] / out["fixed"]["wall_s"]
+    return out
+
+
 def main() -> None:
     first = first_call()
     rhs = rhs_costs()
     run = coach_run(first)
+    spins = spin_runs()
     print(f"vehicle_rhs cost at {SPEED:g} m/s on a hunting state (compile excluded)")
     print(f"{'model / law':<18}{'states':>7}{'compiled loop [us]':>20}{'Python call [us]':>18}")
     for key, r in rhs.items():
@@ -137,7 +159,12 @@ def main() -> None:
           f"{n['us_per_rhs_call_incl_integrator']:>9.2f}")
     print(f"speed-up {run['speedup']['wall']:.0f}x; max |q - q_ref| = "
           f"{n['max_abs_deviation_q_m']:.2e} m; first call (compile) {c['first_call_s']:.2f} s")
+    print(f"\ncoach, {T_END:g} s at {SPEED:g} m/s by wheelset spin")
+    print(f"{'spin':<10}{'wall [s]':>10}{'rhs calls':>11}{'/ fixed':>9}")
+    for spin, r in spins.items():
+        print(f"{spin:<10}{r['wall_s']:>10.3f}{r['n_rhs']:>11}{r['over_fixed']:>9.2f}")
     checks = {
+        "free_over_fixed": spins["free"]["over_fixed"] <= TARGETS["free_over_fixed"],
         "coach_she_rhs_us": rhs["coach_she"]["compiled_loop_us"] <= TARGETS["coach_she_rhs_us"],
         "coach_10s_wall_s": c["wall_s"] <= TARGETS["coach_10s_wall_s"],
         "speedup": run["speedup"]["wall"] >= TARGETS["speedup"],
@@ -146,7 +173,7 @@ def main() -> None:
     out = {
         "settings": {"speed_ms": SPEED, "t_end_s": T_END, "dt_out_s": DT_OUT, "rtol": RTOL,
                      "atol": ATOL, "loop_calls_she": LOOP_CALLS, "python_calls_she": PY_CALLS},
-        "rhs": rhs, "coach_10s": run, "targets": TARGETS, "targets_met": checks,
+        "rhs": rhs, "coach_10s": run, "spins": spins, "targets": TARGETS, "targets_met": checks,
         "machine": {"python": platform.python_version(), "numba": numba.__version__,
                     "numpy": np.__version__, "processor": platform.processor() or None},
         "notes": "compiled-loop figures: vehicle_rhs called from a numba loop (no dispatch); "

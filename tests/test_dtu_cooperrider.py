@@ -101,3 +101,36 @@ def test_nonlinear_ramp_and_bisection_agree(dtu):
     assert abs(r.critical_speed_ms - b.critical_speed_ms) <= 1.5
     linear = critical_speed(dtu, v_min=50.0, v_max=200.0).critical_speed_ms
     assert b.critical_speed_ms < 0.8 * linear
+
+
+#: DYTSI's limit cycles on the straight-track case, rebuilt from its source and run with its own
+#: protocol (issue 19: a 30 s cycle at 120 m/s from 5 mm, then 10 s per speed down): half
+#: peak-to-peak lateral displacement of LL, LT, TL, TT over the last 2 s [m] and the frequency of
+#: LL [Hz]; as published and with rotor-correct gyroscopic wheelset moments (DYTSI_GYROFIX=1)
+DYTSI_CYCLES = {
+    "published": {120.0: ((4.22e-3, 4.09e-3, 4.65e-3, 4.62e-3), 5.80),
+                  100.0: ((5.33e-3, 4.98e-3, 5.84e-3, 5.56e-3), 5.32)},
+    "gyro-corrected": {120.0: ((4.07e-3, 3.95e-3, 4.70e-3, 4.77e-3), 5.78)},
+}
+
+
+@pytest.mark.slow
+def test_free_rolling_branch_within_5_percent_of_dytsi():
+    """With the wheelset spin free (railstab's default) every wheelset's cycle amplitude and the
+    frequency at 100-120 m/s are within 5 % of DYTSI's (issue 19's target: DYTSI has a
+    gyroscopic moment and a dynamic wheel-load transfer that railstab's lateral model lacks,
+    each worth up to 3.5 % on the branch, docs/validation.md §5); with the spin held at V/r0
+    (``fixed``) the 120 m/s cycle is more than 40 % larger, as the issue measured."""
+    import sys
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "bench"))
+    import dytsi_peer as bench  # the peer protocol of bench/dytsi_peer.py
+    free = bench.railstab_sweep(RSGEO, "free", speeds=(120.0, 110.0, 100.0))
+    rows = {r["speed_ms"]: r for r in free["speeds"]}
+    for cycles in DYTSI_CYCLES.values():
+        for v, (amps, freq) in cycles.items():
+            got = [rows[v]["amp_mm"][w] * 1e-3 for w in bench.WHEELSETS]
+            np.testing.assert_allclose(got, amps, rtol=0.05)
+            assert rows[v]["freq_hz"] == pytest.approx(freq, rel=0.05)
+    fixed = bench.railstab_sweep(RSGEO, "fixed", speeds=(120.0,))
+    assert fixed["speeds"][0]["amp_mm"]["LL"] > 1.4 * 4.22

@@ -305,6 +305,7 @@ _DTU = {
     "body_mass": 44388.0, "body_roll": 2.80e5, "body_yaw": 5.0e5,
     "frame_mass": 2918.9, "frame_roll": 6780.0, "frame_yaw": 6780.0,
     "ws_mass": 1022.0, "ws_yaw": 678.0,
+    "ws_spin": 80.0,  # the wheelset's moment of inertia about its axle (DYTSI's I_y) [kg m^2]
     "r0": 0.425, "a": 0.75, "h1": 0.0762, "h2": 1.5584, "l1": 0.30, "l2": 0.30, "l3": 0.30,
     "v1": 0.6488, "v2": 0.30, "v4": 0.3096, "u1": 7.5, "u2": 1.074, "s1": 0.62,
     "s2": 0.6584, "s3": 0.68,
@@ -358,7 +359,7 @@ def _dtu_cooperrider_model() -> dict[str, Any]:
         for k, xw in ((1, xf + d["u2"]), (2, xf - d["u2"])):
             name = f"ws{2 * (0 if xf > 0 else 1) + k}"
             wheelsets.append({"name": name, "mass": d["ws_mass"], "yaw_inertia": d["ws_yaw"],
-                              "x": xw, "wheel_load": q})
+                              "x": xw, "wheel_load": q, "spin_inertia": d["ws_spin"]})
             springs += [
                 {"name": f"primary_lateral_{name}", "between": [frame, name],
                  "at": [xw, d["a"] + 0.5 * d["l1"], r0], "mirror": True,
