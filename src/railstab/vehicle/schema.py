@@ -101,6 +101,28 @@ def _construct_float(loader: yaml.SafeLoader, node: yaml.ScalarNode) -> YamlFloa
     return out
 
 
+class DuplicateKeyError(ValueError):
+    """A mapping of a YAML document names a key twice (:func:`load_yaml` adds the source)."""
+
+
+def _construct_mapping(loader: yaml.SafeLoader, node: yaml.MappingNode, deep: bool = False):
+    """SafeLoader's mapping, refusing a key given twice: the last one would win silently (a
+    frame ``mass: 2500.0`` followed by ``mass: 25.0``). Keys brought in by a merge (``<<``)
+    may be overridden, as YAML defines."""
+    seen: dict[Any, int] = {}
+    for key_node, _ in node.value:
+        if key_node.tag == "tag:yaml.org,2002:merge" or not isinstance(key_node, yaml.ScalarNode):
+            continue
+        key = key_node.value
+        line = key_node.start_mark.line + 1
+        if key in seen:
+            raise DuplicateKeyError(f"line {line}: duplicate key {excerpt(key, 40)} (first at "
+                                    f"line {seen[key]}); the last one would win silently")
+        seen[key] = line
+    return yaml.SafeLoader.construct_mapping(loader, node, deep=deep)
+
+
+YamlLoader.construct_mapping = _construct_mapping  # type: ignore[method-assign]
 YamlLoader.add_constructor("tag:yaml.org,2002:int", _construct_int)
 YamlLoader.add_constructor("tag:yaml.org,2002:float", _construct_float)
 
@@ -203,6 +225,8 @@ def load_yaml(text: str, where: str = "YAML"):
             return loader.construct_document(node)
         except RecursionError:
             raise ValueError(f"{where}: nested too deeply") from None
+        except DuplicateKeyError as exc:
+            raise ValueError(f"{where}: {exc}") from None
     finally:
         loader.dispose()
 
@@ -285,6 +309,11 @@ def validate(data: Any, spec: dict[str, Field], path: str = "") -> dict[str, Any
     out: dict[str, Any] = {}
     for key, fld in spec.items():
         sub = _join(path, key)
+        if key in data and data[key] is None and (fld.required or fld.default is not None
+                                                   or fld.kind == "mapping"):
+            raise _fail(sub, "empty value (YAML null) would put back the default"
+                        + (f" {excerpt(fld.default)}" if fld.default is not None else "")
+                        + "; give a value, or remove the key")
         if key not in data or data[key] is None:
             if fld.required:
                 raise _fail(sub, "missing required key")
@@ -378,6 +407,10 @@ def apply_override(data: dict[str, Any], assignment: str) -> dict[str, Any]:
         value = load_yaml(text, f"--set {key}")
     except yaml.YAMLError:
         raise ValueError(f"--set {key}: cannot read value {excerpt(text)}") from None
+    if value is None:
+        shown = "an empty value" if not text.strip() else f"{excerpt(text.strip())} (YAML null)"
+        raise ValueError(f"--set {key}: {shown} would put back the default instead of setting "
+                         "a value (an unset shell variable?); give a value")
     out = copy.deepcopy(data)
     parts = key.split(".")
     node: Any = out
