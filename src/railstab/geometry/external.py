@@ -15,7 +15,10 @@ is well below its half-width (``tests/test_geometry_external.py`` checks it).
 Generic CSV (:func:`read_table_csv`). Comment lines start with ``#``; a line ``# key = value``
 sets ``rolling_radius`` [m] (needed with ``delta_r``) or ``wheel_load`` [N] (the static
 wheel load the normal loads belong to). Then a header of column names (a unit in brackets
-after a name is allowed and ignored: every value is SI), then one row per y. Each column is
+after a name, ``y [mm]``, ``gamma_left [deg]``, is converted to SI; a unit the quantity does
+not take is refused; without a unit a value is SI), then one row per y (every row must have
+one number per column). A file written by railstab itself (``railstab contact-table``, its
+first line ``# railstab contact table, format 1``) is read as written. Each column is
 either given per wheel (``NAME_left`` and ``NAME_right``, both functions of the wheelset's y)
 or once (``NAME``): then it describes the LEFT wheel with y towards its flange, and the right
 wheel reads it at -y (a symmetric wheelset, as in DYTSI), with the sign of ``yc`` turned.
@@ -56,9 +59,10 @@ from typing import Any
 
 import numpy as np
 
-from .. import _checks
+from .. import _checks, limits
 from ..records import atomic_open
 from .tables import (
+    _FORMAT_LINE,
     COL_A_LEFT,
     COL_A_RIGHT,
     COL_B_LEFT,
@@ -111,7 +115,8 @@ def read_rsgeo(path: str | Path, *, dy: float | None = None) -> ContactTable:
     changes with z and roll from zero), the normal forces act at the table's angle plus that
     roll, the spin creepage is from the table's angle, and its gyroscopic and roll-rate terms
     act on that roll's rate only — which stays near zero where the contact is stiff. Lines
-    that are not 13 numbers (DYTSI's header lines) are skipped.
+    that do not start with a number (DYTSI's header lines) are skipped; a line that starts
+    with a number must be 13 numbers (a cut row is an error, never skipped).
 
     Parameters
     ----------
@@ -123,21 +128,26 @@ def read_rsgeo(path: str | Path, *, dy: float | None = None) -> ContactTable:
     Raises
     ------
     ValueError
-        Naming the file: fewer than 4 rows of 13 numbers, y not increasing.
+        Naming the file: a malformed row (its line), fewer than 4 rows of 13 numbers, y not
+        increasing.
     """
     path = Path(path)
     rows = []
-    for line in path.read_text(encoding="utf-8", errors="replace").splitlines():
+    for number, line in enumerate(path.read_text(encoding="utf-8", errors="replace")
+                                  .splitlines(), 1):
         parts = line.split()
+        if not parts or not _is_number(parts[0]):
+            continue  # a header line (DYTSI's quoted column names) or a blank line
         if len(parts) != len(RSGEO_COLUMNS):
-            continue
+            raise ValueError(f"{path}: line {number}: expected {len(RSGEO_COLUMNS)} numbers, "
+                             f"got {len(parts)} values (a cut or malformed row; every row "
+                             "counts)")
         try:
             rows.append([float(p) for p in parts])
         except ValueError:
-            continue
-    if len(rows) < 4:
-        raise ValueError(f"{path}: fewer than 4 rows of {len(RSGEO_COLUMNS)} numbers; not an "
-                         "RSGEO table")
+            bad = next(p for p in parts if not _is_number(p))
+            raise ValueError(f"{path}: line {number}: not a number: "
+                             f"{_checks.excerpt(bad)}") from None
     raw = np.array(rows)
     columns = {name: raw[:, k] for k, name in enumerate(RSGEO_COLUMNS)}
     meta = {"kind": "external", "format": "rsgeo", "file": str(path),
@@ -169,6 +179,8 @@ def read_table_csv(path: str | Path, *, dy: float | None = None,
     """
     path = Path(path)
     lines = path.read_text(encoding="utf-8").splitlines()
+    if lines and lines[0].strip() == _FORMAT_LINE:
+        return _own_table(path, dy)
     settings: dict[str, float] = {}
     k = 0
     while k < len(lines) and (not lines[k].strip() or lines[k].lstrip().startswith("#")):
@@ -184,7 +196,10 @@ def read_table_csv(path: str | Path, *, dy: float | None = None,
         k += 1
     if k >= len(lines):
         raise ValueError(f"{path}: no header line with the column names")
-    names = [c.split("[")[0].strip() for c in lines[k].split(",")]
+    header = lines[k].split(",")
+    names = [c.split("[")[0].strip() for c in header]
+    scales = [_unit_scale(path, k + 1, name, cell)
+              for name, cell in zip(names, header, strict=True)]
     allowed = {"y"} | set(CSV_QUANTITIES) | {f"{q}_{s}" for q in CSV_QUANTITIES
                                              for s in ("left", "right")}
     for name in names:
@@ -196,13 +211,8 @@ def read_table_csv(path: str | Path, *, dy: float | None = None,
         raise ValueError(f"{path}: a column is named twice")
     if "y" not in names:
         raise ValueError(f"{path}: missing column 'y'")
-    try:
-        raw = np.loadtxt(lines[k + 1:], delimiter=",", dtype=np.float64, ndmin=2)
-    except ValueError as exc:
-        raise ValueError(f"{path}: {exc}") from None
-    if raw.shape[1] != len(names):
-        raise ValueError(f"{path}: expected {len(names)} values per row, got {raw.shape[1]}")
-    cols = {name: raw[:, i] for i, name in enumerate(names)}
+    raw = _read_rows(path, lines, k + 1, len(names))
+    cols = {name: raw[:, i] * scales[i] for i, name in enumerate(names)}
     one = {n: c for n, c in cols.items() if n in CSV_QUANTITIES}
     two = {n: c for n, c in cols.items() if n.endswith(("_left", "_right"))}
     r0 = rolling_radius if rolling_radius is not None else settings.get("rolling_radius")
@@ -211,6 +221,81 @@ def read_table_csv(path: str | Path, *, dy: float | None = None,
         meta["wheel_load"] = settings["wheel_load"]
     return build_external_table(cols["y"], one, two, dy=dy, meta=meta, where=str(path),
                                 rolling_radius=r0)
+
+
+#: the units a CSV header may declare in brackets, per quantity: factor to SI
+_LENGTH = {"m": 1.0, "mm": 1e-3, "cm": 1e-2, "um": 1e-6, "µm": 1e-6}
+_UNITS: dict[str, dict[str, float]] = {
+    **{q: _LENGTH for q in ("y", "r", "delta_r", "yc", "zc", "a", "b")},
+    **{q: {"rad": 1.0, "deg": math.pi / 180.0, "°": math.pi / 180.0, "mrad": 1e-3}
+       for q in ("gamma", "roll")},
+    "normal": {"N": 1.0, "kN": 1e3, "MN": 1e6},
+    **{q: {"1/m": 1.0, "1/mm": 1e3, "m^-1": 1.0, "m-1": 1.0} for q in ("A", "B")},
+    **{q: {"-": 1.0, "": 1.0, "1": 1.0} for q in ("c11", "c22", "c23")},
+}
+
+
+def _unit_scale(path: Path, line: int, name: str, cell: str) -> float:
+    """The factor to SI of the unit a header cell declares (``y [mm]``: 1e-3); 1 without a
+    unit. A unit the quantity does not take is refused (it would be read as SI)."""
+    if "[" not in cell:
+        return 1.0
+    unit = cell.split("[", 1)[1].split("]", 1)[0].strip()
+    base = name.rsplit("_", 1)[0] if name.endswith(("_left", "_right")) else name
+    known = _UNITS.get(base)
+    if known is None:
+        return 1.0  # an unknown column: refused by name below
+    if unit not in known:
+        shown = ", ".join(u for u in known if u) or "-"
+        raise ValueError(f"{path}: line {line}: column {name!r}: unit {unit!r} is not one of "
+                         f"{shown}")
+    return known[unit]
+
+
+def _read_rows(path: Path, lines: list[str], start: int, width: int) -> np.ndarray:
+    """The data rows of a CSV table (after its header), each ``width`` numbers: a row that is
+    not is refused with its line number; a table without rows too."""
+    rows = []
+    for number, line in enumerate(lines[start:], start + 1):
+        if not line.strip() or line.lstrip().startswith("#"):
+            continue
+        cells = line.split(",")
+        if len(cells) != width:
+            raise ValueError(f"{path}: line {number}: expected {width} values (one per column "
+                             f"of the header), got {len(cells)}")
+        try:
+            rows.append([float(c) for c in cells])
+        except ValueError:
+            bad = next(c for c in cells if not _is_number(c))
+            raise ValueError(f"{path}: line {number}: not a number: "
+                             f"{_checks.excerpt(bad.strip())}") from None
+    if not rows:
+        raise ValueError(f"{path}: a header and no data rows")
+    return np.array(rows, dtype=np.float64)
+
+
+def _is_number(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
+
+
+def _own_table(path: Path, dy: float | None) -> ContactTable:
+    """A table written by railstab (``railstab contact-table``, :meth:`ContactTable.to_csv`):
+    read as written; what railstab writes it reads back."""
+    table = ContactTable.from_csv(path)
+    if dy is not None and abs(dy - table.dy) > 1e-9 * table.dy:
+        raise ValueError(f"{path}: a railstab contact table (step {table.dy:.6g} m) is used at "
+                         f"its own step; a resampling step of {dy:.6g} m does not apply "
+                         "(make the table at that step: railstab contact-table --step)")
+    meta = dict(table.meta)
+    meta.update({"kind": "external", "format": "railstab", "file": str(path),
+                 "profiles_kind": table.meta.get("kind")})
+    import dataclasses
+
+    return dataclasses.replace(table, meta=meta)
 
 
 def read_external_table(path: str | Path, table_format: str, *, dy: float | None = None
@@ -248,17 +333,23 @@ def build_external_table(y: np.ndarray, one: dict[str, np.ndarray],
         raise ValueError(f"{where}: column y must cover both sides of y = 0, got "
                          f"[{y[0]:.6g}, {y[-1]:.6g}] m")
     step = float(np.mean(steps)) if dy is None else _checks.positive("dy", dy)
+    limits.check_count("table_resample_step", 2.0 * half / step + 1.0, limits.MAX_TABLE_ROWS,
+                       f"rows (a step of {step:.3g} m over ±{half:.3g} m)",
+                       " of a contact table; use a larger step")
     k = int(math.floor(half / step * (1.0 + 1e-9)))
     if k < 2:
         raise ValueError(f"{where}: the step {step:.6g} m is too large for ±{half:.6g} m")
     grid = step * np.arange(-k, k + 1, dtype=np.float64)
+    # the grid's ends may overshoot the file's rows by rounding (k step > half by 1e-16 m):
+    # the spline is read at the row itself there (it does not extrapolate)
+    at = np.clip(grid, -half, half)
 
     def side(name: str, s: str, required: bool = True) -> np.ndarray | None:
         """Quantity ``name`` of wheel ``s`` on the grid (mirrored from the one-wheel form)."""
         if f"{name}_{s}" in two:
-            return _spline(y, two[f"{name}_{s}"])(grid)
+            return _spline(y, two[f"{name}_{s}"])(at)
         if name in one:
-            values = _spline(y, one[name])(grid if s == "left" else -grid)
+            values = _spline(y, one[name])(at if s == "left" else -at)
             return -values if (s == "right" and name == "yc") else values
         if required:
             raise ValueError(f"{where}: missing column {name!r} (or {name}_left, "
@@ -337,6 +428,7 @@ def build_external_table(y: np.ndarray, one: dict[str, np.ndarray],
                 raise ValueError(f"{where}: columns c11, c22, c23 go together")
             for c in ("c11", "c22", "c23"):
                 extra[f"{c}_{s}"] = v[c]
+    _check_signs(where, grid, values, step, dy is not None)
     copy_primary_to_secondary(out)
     info = dict(meta or {})
     info.update({"dy_file": float(np.mean(steps)), "resampled": "cubic spline",
@@ -345,6 +437,28 @@ def build_external_table(y: np.ndarray, one: dict[str, np.ndarray],
         info["curvatures"] = ("the table's own ellipse semi-axes are used; the curvature "
                               "columns a_*, b_* are 0 where not given")
     return ContactTable(y_min=float(grid[0]), dy=step, data=out, meta=info, extra=extra)
+
+
+def _check_signs(where: str, grid: np.ndarray, values: dict[str, dict[str, Any]], step: float,
+                 resampled: bool) -> None:
+    """Refuse a resampled quantity that must be positive and is not (a radius, a semi-axis, a
+    curvature sum, a normal load): the cubic spline rings near a jump of the file's rows and
+    would hand a negative curvature to the contact (``B must be > 0``, with no column)."""
+    for s, v in values.items():
+        for name in ("r", "a", "b", "A", "B", "normal"):
+            col = v.get(name)
+            if col is None:
+                continue
+            bad = np.flatnonzero(~(col > 0.0)) if name != "normal" else \
+                np.flatnonzero(~(col >= 0.0))
+            if bad.size:
+                i = int(bad[0])
+                hint = (f"; the cubic spline resampled at {step:.3g} m rings near a jump of the "
+                        "file's rows: use a coarser resampling step, or the file's own"
+                        if resampled else "")
+                raise ValueError(f"{where}: column {name!r} ({s} wheel) is {col[i]:.6g} at "
+                                 f"y = {grid[i] * 1e3:.4g} mm; it must be "
+                                 f"{'>= 0' if name == 'normal' else '> 0'}{hint}")
 
 
 def write_table_csv(table: ContactTable, path: str | Path) -> Path:

@@ -96,7 +96,10 @@ def external_table(params: dict[str, Any]) -> ContactTable:
         table = _external_table(str(path.resolve()), params["table_format"],
                                 params.get("table_resample_step"), path.stat().st_mtime)
     except ValueError as exc:
-        raise ValueError(f"contact.table_file: {exc}") from None
+        text = str(exc)
+        raise ValueError(f"contact.{text}" if text.startswith("table_resample_step:")
+                         else f"contact.table_file: {text}") from None
+    _check_table_step(params, table, path)
     meta = dict(table.meta)
     if not params.get("table_normal_load", True):
         # N = Q / cos γ; the table's normal loads stay as the loads its semi-axes belong to
@@ -104,6 +107,24 @@ def external_table(params: dict[str, Any]) -> ContactTable:
     if params.get("table_wheel_load"):
         meta["wheel_load"] = float(params["table_wheel_load"])
     return dataclasses.replace(table, meta=meta)
+
+
+def _check_table_step(params: dict[str, Any], table: ContactTable, path: Any) -> None:
+    """Refuse a table whose rows are farther apart than the linearisation's half-width: the
+    Taylor face's central difference would be a chord across rows, and the linear critical
+    speed would move with the table's step (RSGEO cut to a 1 mm step: 162 km/h against 301.8
+    at 0.1 mm or finer). A resampling step given explicitly is the user's choice."""
+    if params.get("table_resample_step") or params.get("linearisation") != "derivative":
+        return
+    step = float(table.meta.get("dy_file", table.dy))
+    half = float(params["derivative_half_width"])
+    if step > half * (1.0 + 1e-9):
+        raise ValueError(
+            f"contact.table_file: {path}: its rows are {step * 1e3:.4g} mm apart, more than "
+            f"the ±{half * 1e3:.4g} mm of the linearisation (contact.derivative_half_width): "
+            "the linear critical speed would depend on the table's step; give a finer table, "
+            f"or set contact.table_resample_step (e.g. {half / 4:.3g}, a cubic-spline "
+            "resampling) or contact.derivative_half_width (>= the step)")
 
 
 def contact_table_for(params: dict[str, Any]) -> ContactTable:
