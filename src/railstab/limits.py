@@ -79,3 +79,9 @@ def check_bytes(name: str, nbytes: float, limit: int, what: str, hint: str = "")
     if not n <= limit:
         raise ValueError(f"{name}: {what} would take {format_bytes(n)} of memory, more than the "
                          f"limit of {format_bytes(limit)}{hint}")
+
+#: largest |creepage| (ξ, η) and |spin creepage| [1/m] the creep laws take: a slip a million
+#: times the rolling speed is far into full sliding (|F| = μN from about 1 %), and beyond
+#: about 1e100 the laws' arithmetic overflows
+MAX_CREEPAGE = 1.0e6
+MAX_SPIN = 1.0e6

@@ -250,6 +250,10 @@ def creep(
         "eta": parse_quantity("--eta", eta, CREEPAGE_UNITS, "1"),
         "phi": parse_quantity("--spin", spin, CURVATURE_UNITS, "/m"),
     }
+    for option, key, bound in (("--xi", "xi", limits.MAX_CREEPAGE),
+                               ("--eta", "eta", limits.MAX_CREEPAGE),
+                               ("--spin", "phi", limits.MAX_SPIN)):
+        _within(option, state[key], bound)
     f = creep_forces(law, state["xi"], state["eta"], state["phi"], N, sa, sb, mu,
                      G=shear, nu=nu, **opts)
     if as_json:
@@ -287,6 +291,18 @@ def write_curve_csv(path: Path, curves: list) -> Path:
             row.update({k: repr(float(cols[k][i])) for k in keys})
             rows.append(row)
     return write_csv(path, rows, names)
+
+
+def _within(option: str, value: float, bound: float, positive: bool = False) -> float:
+    """``value`` of ``option``, refused beyond ±``bound`` (the creep laws' range,
+    :data:`railstab.limits.MAX_CREEPAGE`) or, with ``positive``, unless it is > 0."""
+    if positive and not value > 0.0:
+        raise ValueError(f"{option}: must be > 0 (the sweep runs from -it to +it), got "
+                         f"{value:.6g}")
+    if not abs(value) <= bound:
+        raise ValueError(f"{option}: must lie within ±{bound:g} (beyond it the creep laws "
+                         f"overflow; full sliding starts near 1 %), got {value:.6g}")
+    return value
 
 
 def compute_curves(laws: list[str], directions: list[str], max_creepage: float, max_spin: float,
@@ -366,12 +382,16 @@ def creep_curve_cmd(
         raise ValueError(f"--points must be >= 3, got {points}")
     limits.check_count("--points", points, limits.MAX_CURVE_POINTS, "points", " per sweep")
     options = {"fastsim": {"bound": bound}} if bound is not None else None
-    curves = compute_curves(
-        laws, dirs, parse_quantity("--max-creepage", max_creepage or "1%", CREEPAGE_UNITS, "1"),
-        parse_quantity("--max-spin", max_spin or "5/m", CURVATURE_UNITS, "/m"), points, N, sa,
-        sb, mu, shear, nu, spin=parse_quantity("--spin", spin or "0", CURVATURE_UNITS, "/m"),
-        options=options,
-    )
+    top = _within("--max-creepage", parse_quantity("--max-creepage", max_creepage or "1%",
+                                                   CREEPAGE_UNITS, "1"),
+                  limits.MAX_CREEPAGE, positive=True)
+    top_spin = _within("--max-spin", parse_quantity("--max-spin", max_spin or "5/m",
+                                                    CURVATURE_UNITS, "/m"),
+                       limits.MAX_SPIN, positive=True)
+    fixed_spin = _within("--spin", parse_quantity("--spin", spin or "0", CURVATURE_UNITS, "/m"),
+                         limits.MAX_SPIN)
+    curves = compute_curves(laws, dirs, top, top_spin, points, N, sa, sb, mu, shear, nu,
+                            spin=fixed_spin, options=options)
     fig = save_figure(plot_creep_curves(curves, title="creep force vs creepage"), output)
     table = write_curve_csv(table_path, curves)
     typer.echo(f"railstab creep-curve: {fig} and {table}")

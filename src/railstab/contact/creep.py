@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import _checks
+from .. import _checks, limits
 from .hertz import STEEL_G, STEEL_NU
 from .kalker import kalker_coefficients_array_kernel
 from .laws import LAW_IDS, creep_kernel_vec, describe_options, law_options
@@ -21,6 +21,21 @@ def _poisson_array(values: object) -> np.ndarray:
         raise ValueError(
             f"nu must lie in (0, 0.5), got {float(arr.ravel()[idx]):.6g} at index {idx}"
         )
+    return arr
+
+
+def _bounded(name: str, values: object, bound: float, unit: str) -> np.ndarray:
+    """``values`` as a finite array with every ``|value| <= bound``: beyond it the laws'
+    arithmetic overflows (SHE gave Fx = -0 at ξ = 1e150, FASTSIM 0 at 1e155, every law NaN
+    at 1e308) where full sliding gives |F| = μN."""
+    arr = _checks.finite_array(name, values)
+    bad = np.abs(arr) > bound
+    if bad.any():
+        idx = int(np.flatnonzero(bad.ravel())[0])
+        raise ValueError(f"{name} must lie in [-{bound:g}, {bound:g}]{unit} (a creepage is a "
+                         f"slip velocity over the rolling speed), got "
+                         f"{float(arr.ravel()[idx]):.6g}{unit}"
+                         + (f" at index {idx}" if arr.ndim else ""))
     return arr
 
 
@@ -74,7 +89,9 @@ def creep_forces(
     Raises
     ------
     ValueError
-        Unknown law or option; NaN/inf creepage; N < 0; a, b, μ or G ≤ 0; ν outside (0, 0.5).
+        Unknown law or option; NaN/inf creepage, or one beyond
+        :data:`railstab.limits.MAX_CREEPAGE` (:data:`~railstab.limits.MAX_SPIN` for φ); a
+        force that overflowed; N < 0; a, b, μ or G ≤ 0; ν outside (0, 0.5).
         The message names the argument.
 
     References
@@ -90,9 +107,9 @@ def creep_forces(
     _checks.one_of("law", law, LAW_IDS)
     opts = law_options(law, **options)
     arrays = [
-        _checks.finite_array("xi", xi),
-        _checks.finite_array("eta", eta),
-        _checks.finite_array("phi", phi),
+        _bounded("xi", xi, limits.MAX_CREEPAGE, ""),
+        _bounded("eta", eta, limits.MAX_CREEPAGE, ""),
+        _bounded("phi", phi, limits.MAX_SPIN, " 1/m"),
         _checks.non_negative_array("normal_load", normal_load),
         _checks.positive_array("a", a),
         _checks.positive_array("b", b),
@@ -115,6 +132,12 @@ def creep_forces(
         np.ascontiguousarray(coefs[:, 0]), np.ascontiguousarray(coefs[:, 1]),
         np.ascontiguousarray(coefs[:, 2]), np.ascontiguousarray(coefs[:, 3]), opts,
     )
+    bad = ~np.isfinite(out)
+    if bad.any():  # an overflow inside the law: never reported as a force
+        i = int(np.flatnonzero(bad.any(axis=1))[0])
+        raise ValueError(f"{law}: the creep force overflowed at xi={x[i]:.6g}, eta={e[i]:.6g}, "
+                         f"phi={p[i]:.6g} 1/m, N={n[i]:.6g} N, a={aa[i]:.6g} m, b={bb[i]:.6g} m, "
+                         f"G={g[i]:.6g} Pa (state {i})")
     if scalar:
         fx, fy, mz = (float(out[0, k]) for k in range(3))
     else:
