@@ -300,10 +300,63 @@ def _check_consistency(params: dict[str, Any]) -> None:
                     raise ValueError(f"{section}.{item['name']}.between: unknown body {name!r}")
             if pair[0] == pair[1]:
                 raise ValueError(f"{section}.{item['name']}.between: a body with itself")
+    _check_scales(params)
     ws_names = {w["name"] for w in params["wheelsets"]}
     for cpl in params["couplings"]:
         if not set(cpl["between"]) <= ws_names:
             raise ValueError(f"couplings.{cpl['name']}.between: must name two wheelsets")
+
+
+#: the widest ratio of the smallest to the largest mass (or inertia) of one vehicle, and the
+#: largest suspension coefficient [N/m, N s/m, N m/rad]: beyond them the state matrix's
+#: entries span more than double precision resolves, and its eigenvalues' real parts are
+#: round-off (a frame of 1e-30 kg or 1e308 kg was "already unstable at v_min" while the mode
+#: reported was damped, ζ = +0.049)
+MASS_RATIO = 1.0e-9
+MAX_COEFFICIENT = 1.0e15
+
+
+def _check_scales(params: dict[str, Any]) -> None:
+    """Refuse masses, inertias and suspension coefficients whose scale no eigen-solution in
+    double precision can carry, naming the key and its value."""
+    for what, keys in (("mass", ("mass",)), ("inertia", ("yaw_inertia", "roll_inertia"))):
+        values = [(f"{section}.{item['name']}.{key}", float(item[key]))
+                  for section in ("wheelsets", "bodies") for item in params[section]
+                  for key in keys if item.get(key) is not None]
+        if not values:
+            continue
+        top_path, top = max(values, key=lambda pv: pv[1])
+        if top > 1.0 / MASS_RATIO * 1e3:
+            raise ValueError(f"{top_path}: {top:.6g} is no vehicle {what} (more than "
+                             f"{1e3 / MASS_RATIO:g} in SI units); its eigenvalues would be "
+                             "round-off")
+        for path, value in values:
+            if value < MASS_RATIO * top:
+                raise ValueError(f"{path}: {value:.6g} is {value / top:.3g} times the largest "
+                                 f"{what} ({top_path} = {top:.6g}); a ratio below "
+                                 f"{MASS_RATIO:g} leaves the eigenvalues to round-off")
+    for section, keys in (("springs", ("stiffness", "damping")),
+                          ("rotational_springs", ("stiffness", "damping")),
+                          ("couplings", ("shear_stiffness", "bending_stiffness"))):
+        for item in params[section]:
+            for key in keys:
+                values = item[key] if isinstance(item[key], list) else [item[key]]
+                for i, value in enumerate(values):
+                    if abs(float(value)) > MAX_COEFFICIENT:
+                        where = f"{section}.{item['name']}.{key}" + \
+                            (f"[{i}]" if isinstance(item[key], list) else "")
+                        raise ValueError(f"{where}: {float(value):.6g} is more than "
+                                         f"{MAX_COEFFICIENT:g} (SI units); no suspension is "
+                                         "that stiff, and the state matrix would overflow "
+                                         "or leave its eigenvalues to round-off")
+    xs: dict[float, str] = {}
+    for ws in params["wheelsets"]:
+        for x, other in xs.items():
+            if abs(ws["x"] - x) < 1e-3:
+                raise ValueError(f"wheelsets.{ws['name']}.x: {ws['x']:.6g} m is where "
+                                 f"wheelset {other} is (x = {x:.6g} m); two wheelsets cannot "
+                                 "share an axle position")
+        xs[float(ws["x"])] = ws["name"]
 
 
 def _wheel_loads(params: dict[str, Any]) -> list[float]:

@@ -127,6 +127,19 @@ def eigen_sweep(model: VehicleModel, speeds: np.ndarray,
                       energy[:, keep][:, order])
 
 
+def _resolved(model: VehicleModel, v: float, alpha: float) -> None:
+    """Refuse a verdict of instability that the state matrix cannot resolve: a largest real
+    part within the round-off of the eigen-solution (n ε ‖A‖) has no sign, and reporting it
+    gave "already unstable" with a damped mode."""
+    a = state_matrix(model, v)
+    noise = 1e3 * a.shape[0] * np.finfo(float).eps * float(np.linalg.norm(a, 1))
+    if not np.isfinite(noise) or abs(alpha) <= noise:
+        raise ValueError(f"model: the eigenvalues at {v:g} m/s are not resolved (largest real "
+                         f"part {alpha:.3g} 1/s within the round-off {noise:.3g} 1/s of a state "
+                         "matrix whose entries span too many decades): a mass, inertia, "
+                         "stiffness or load far out of scale?")
+
+
 @dataclass(frozen=True, kw_only=True)
 class CriticalSpeed(CriticalSpeedResult):
     """The linear critical speed (a :class:`~railstab.analysis.results.CriticalSpeedResult`)
@@ -177,6 +190,7 @@ def critical_speed(model: VehicleModel, v_min: float = V_MIN, v_max: float = V_M
     grid = np.unique(np.append(np.arange(v_lo, v_hi, step), v_hi))
     prev_v, prev_a = grid[0], alpha(grid[0])
     if prev_a >= 0.0:
+        _resolved(model, v_lo, prev_a)
         return CriticalSpeed(critical_speed_ms=None, mode=eigen(model, v_lo).least_damped(),
                              converged=False, message=f"already unstable at v_min = {v_lo:g} m/s",
                              settings=settings)
