@@ -70,22 +70,59 @@ def _read_simpack(path: Path) -> tuple[dict[str, float], np.ndarray]:
             inside = False
             continue
         if inside:
-            parts = line.replace(",", " ").split()
-            try:
-                rows.append([float(parts[0]), float(parts[1])])
-            except (ValueError, IndexError):
-                raise ValueError(f"{path}: line {lineno}: cannot read a point from {raw!r}") \
-                    from None
+            rows.append(_simpack_point(path, lineno, raw, line))
             continue
-        m = re.match(r"^([A-Za-z.]+)\s*=\s*([-+0-9.eE]+)", line)
+        m = re.match(r"^([A-Za-z.]+)\s*=\s*(.*)$", line)
         if m and m.group(1).lower() in _SIMPACK_KEYS:
             key = m.group(1).lower()
             if key == "type" and block != "header":
                 continue  # the spline block's "type" is the original data file type
-            keys[key] = float(m.group(2))
+            keys[key] = _simpack_value(path, lineno, key, m.group(2).strip())
     if not rows:
         raise ValueError(f"{path}: no points between point.begin and point.end")
-    return keys, np.array(rows, dtype=np.float64)
+    weights = [r[2] for r in rows if len(r) == 3]
+    if weights and keys.get("approx.smooth", 0.0) != 0.0 and len(set(weights)) > 1:
+        raise ValueError(f"{path}: point weights (a third column) with approx.smooth = "
+                         f"{keys['approx.smooth']:g}: railstab does not apply SIMPACK's "
+                         "smoothing approximation, so the weights would be ignored; give "
+                         "approx.smooth = 0 (the points as they are) or the smoothed points")
+    return keys, np.array([r[:2] for r in rows], dtype=np.float64)
+
+
+def _simpack_value(path: Path, lineno: int, key: str, text: str) -> float:
+    """The number of a header line ``key = value``: all of it (``0,5`` is not 0), finite."""
+    text = text.split("!", 1)[0].strip().strip("'\"")
+    try:
+        value = float(text)
+    except ValueError:
+        hint = " (a decimal comma? write 0.5)" if re.fullmatch(r"[-+]?\d+,\d+", text) else ""
+        raise ValueError(f"{path}: line {lineno}: {key} must be a number, got "
+                         f"{_checks.excerpt(text)}{hint}") from None
+    if not math.isfinite(value):
+        raise ValueError(f"{path}: line {lineno}: {key} must be finite, got {text}")
+    return value
+
+
+def _simpack_point(path: Path, lineno: int, raw: str, line: str) -> list[float]:
+    """One point line ``y z [weight]`` (whitespace separated; SIMPACK's third column is the
+    point's weight in its smoothing approximation): a decimal comma or a fourth column is
+    refused, never read as other numbers."""
+    parts = line.split()
+    if any("," in p for p in parts):
+        raise ValueError(f"{path}: line {lineno}: a comma in a point line "
+                         f"{_checks.excerpt(raw.strip())}: SIMPACK separates the values by "
+                         "spaces and writes decimal points (0.5, not 0,5)")
+    if len(parts) not in (2, 3):
+        raise ValueError(f"{path}: line {lineno}: expected y z (and an optional weight), got "
+                         f"{len(parts)} values: {_checks.excerpt(raw.strip())}")
+    try:
+        values = [float(p) for p in parts]
+    except ValueError:
+        raise ValueError(f"{path}: line {lineno}: cannot read a point from "
+                         f"{_checks.excerpt(raw.strip())}") from None
+    if len(values) == 3 and not values[2] > 0.0:
+        raise ValueError(f"{path}: line {lineno}: a point weight must be > 0, got {parts[2]}")
+    return values
 
 
 def _simpack_points(path: Path, keys: dict[str, float], pts: np.ndarray) -> np.ndarray:
@@ -99,7 +136,7 @@ def _simpack_points(path: Path, keys: dict[str, float], pts: np.ndarray) -> np.n
         y = -y
     if keys.get("mirror.z", 0.0):
         z = -z
-    factor = keys.get("units.len.f", 1.0)
+    factor = keys.get("units.len.f", 1.0)  # without it the points are in metres
     if factor <= 0.0:
         raise ValueError(f"{path}: units.len.f must be > 0, got {factor:g}")
     out = np.column_stack([y, z]) / factor

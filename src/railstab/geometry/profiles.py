@@ -113,6 +113,38 @@ def s1002_f(s: np.ndarray | float, derivative: int = 0) -> np.ndarray:
     return out if np.ndim(s) else out[0]
 
 
+#: the lateral extent a profile may span [m]: a wheel is about 140 mm wide, a rail head about
+#: 70 mm; outside this window the numbers are in another unit than the reader assumed (a wheel
+#: in metres read as mm is 0.14 mm wide; in µm read as mm, 140 m) and the contact search
+#: would fail at the flange tip or not end
+PROFILE_WIDTH = (0.005, 2.0)
+#: the largest height range of a profile [m] (a wheel's flange is about 30 mm high)
+PROFILE_HEIGHT = 1.0
+
+
+def _check_extent(who: str, kind: str, lat: np.ndarray, hgt: np.ndarray) -> None:
+    """Refuse a profile whose extent says its unit is wrong, naming the likely mistake."""
+    low, high = PROFILE_WIDTH
+    width = float(lat[-1] - lat[0])
+    typical = 0.14 if kind == "wheel" else 0.07
+    if not low <= width <= high:
+        guess = ""
+        for factor, unit in ((1e-3, "millimetres read as metres, or micrometres read as mm"),
+                             (1e3, "metres read as millimetres"),
+                             (1e-6, "micrometres read as metres")):
+            if low <= width * factor <= high:
+                guess = f"; the numbers look like {unit}"
+                break
+        raise ValueError(f"{who}: {width * 1e3:.6g} mm wide, where a {kind} profile is about "
+                         f"{typical * 1e3:.0f} mm (allowed {low * 1e3:g} mm to {high:g} m)"
+                         f"{guess}: check the unit of the file (ASCII: mm; SIMPACK: "
+                         "units.len.f)")
+    span = float(hgt.max() - hgt.min())
+    if span > PROFILE_HEIGHT:
+        raise ValueError(f"{who}: its heights span {span:.6g} m, more than {PROFILE_HEIGHT:g} "
+                         "m: check the unit of the height column")
+
+
 # ---------------------------------------------------------------------------- Profile object
 @dataclass(frozen=True, eq=False)
 class Profile:
@@ -172,6 +204,7 @@ class Profile:
                 f"{who}: {what} point {i} at lateral {lat[i] * 1e3:.6g} mm after "
                 f"{lat[i - 1] * 1e3:.6g} mm; the lateral coordinate must increase strictly "
                 "(a multi-valued profile makes the contact search ill-posed)")
+        _check_extent(who, self.kind, lat, hgt)
         lat.setflags(write=False)
         hgt.setflags(write=False)
         object.__setattr__(self, "lateral", lat)
