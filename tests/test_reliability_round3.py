@@ -7,6 +7,7 @@ field and value an error must name.
 from __future__ import annotations
 
 import os
+import re
 from pathlib import Path
 
 import numpy as np
@@ -205,3 +206,171 @@ def test_a_malformed_rsgeo_row_is_refused_not_skipped(tmp_path):
     path.write_text("\n".join(cut) + "\n")
     with pytest.raises(ValueError, match=rf"cut.dat: line {first}: expected 13 numbers, got 12"):
         read_rsgeo(path)
+
+
+# ------------------------------------------------------------------ creep overflow
+
+@pytest.mark.parametrize("law", ["linear", "fastsim", "she", "polach"])
+@pytest.mark.parametrize("xi", [1e150, 1e155, 1e308, -1e7])
+def test_a_creepage_beyond_the_laws_range_is_refused(cli, law, xi):
+    code, _, err = cli("creep", "--law", law, "--xi", repr(xi), "--a", "6mm", "--b", "5mm")
+    assert code == 2
+    assert one_error_line(err).startswith("railstab: error: --xi: must lie within ±1e+06")
+    from railstab.contact import creep_forces
+
+    with pytest.raises(ValueError, match=r"xi must lie in \[-1e\+06, 1e\+06\]"):
+        creep_forces(law, xi, 0.0, 0.0, 80e3, 0.006, 0.005, 0.3)
+
+
+@pytest.mark.parametrize("law", ["fastsim", "she", "polach"])
+def test_full_sliding_at_the_largest_creepage_is_mu_n(law):
+    from railstab.contact import creep_forces
+
+    # far into full sliding the longitudinal force is the friction limit -μN (Coulomb)
+    f = creep_forces(law, 1e6, 0.0, 0.0, 80e3, 0.006, 0.005, 0.3)
+    assert f.fx == pytest.approx(-0.3 * 80e3, rel=1e-6)
+
+
+@pytest.mark.parametrize("value", ["0", "-1%"])
+def test_a_creep_curve_needs_a_positive_range(cli, tmp_path, value):
+    code, _, err = cli("creep-curve", "--max-creepage", value, "-o", str(tmp_path / "c.png"))
+    assert code == 2
+    assert one_error_line(err).startswith("railstab: error: --max-creepage: must be > 0")
+    assert not list(tmp_path.iterdir())
+
+
+# ------------------------------------------------------------------ meaningless eigen-solutions
+
+@pytest.mark.parametrize(("value", "needle"), [
+    ("1e-30", "bodies.frame.mass: 1e-30 is 6.67e-34 times the largest mass"),
+    ("1e308", "bodies.frame.mass: 1e+308 is no vehicle mass"),
+])
+def test_a_mass_out_of_scale_is_refused_not_reported(cli, value, needle):
+    code, _, err = cli("critical", "bogie6", "--set", f"bodies.frame.mass={value}")
+    assert code == 2
+    assert needle in one_error_line(err)
+
+
+def test_an_unresolved_instability_verdict_is_refused(monkeypatch):
+    from railstab.vehicle import model
+
+    monkeypatch.setattr(model, "MASS_RATIO", 1e-40)  # past the model's own check
+    bogie = railstab.load("bogie6", ["bodies.frame.mass=1e-30"])
+    with pytest.raises(ValueError, match="eigenvalues at 1 m/s are not resolved"):
+        critical_speed(bogie)
+
+
+def test_a_stiffness_out_of_scale_names_its_key(cli):
+    code, _, err = cli("critical", "bogie6", "--set", "springs.primary_ws1.stiffness.x=1e308")
+    assert code == 2
+    assert "springs.primary_ws1.stiffness[0]: 1e+308 is more than 1e+15" in one_error_line(err)
+
+
+def test_two_wheelsets_at_the_same_x_are_refused(cli):
+    code, _, err = cli("critical", "bogie6", "--set", "wheelsets.ws2.x=1.25")
+    assert code == 2
+    assert "wheelsets.ws2.x: 1.25 m is where wheelset ws1 is" in one_error_line(err)
+
+
+# ------------------------------------------------------------------ profile files
+
+@pytest.fixture(scope="module")
+def mbench() -> Path:
+    path = RSGEO.parents[1] / "profiles" / "MBench_S1002_v3.prw"
+    if not path.is_file():
+        pytest.skip("the Manchester benchmark wheel is absent")
+    return path
+
+
+def _edit(src: Path, dst: Path, old: str, new: str) -> Path:
+    text = src.read_text()
+    assert old in text
+    dst.write_text(text.replace(old, new))
+    return dst
+
+
+@pytest.mark.parametrize(("value", "needle"), [
+    ("0,5", "shift.z must be a number, got '0,5' (a decimal comma? write 0.5)"),
+])
+def test_a_simpack_header_value_is_read_whole(mbench, tmp_path, value, needle):
+    from railstab.geometry import load_profile
+
+    path = _edit(mbench, tmp_path / "w.prw", "shift.z        = +0.000000000000000e+00",
+                 f"shift.z = {value}")
+    with pytest.raises(ValueError, match=re.escape(needle)):
+        load_profile(str(path), "wheel")
+
+
+@pytest.mark.parametrize(("value", "needle"), [
+    ("nan", "units.len.f must be finite, got nan"),
+    ("1.0e", "units.len.f must be a number, got '1.0e'"),
+])
+def test_a_bad_unit_factor_is_refused_at_once(cli, mbench, tmp_path, value, needle):
+    path = _edit(mbench, tmp_path / "w.prw", "units.len.f    = +1.000000000000000e+03",
+                 f"units.len.f = {value}")
+    code, _, err = cli("conicity", str(path), "60E1")
+    assert code == 2 and needle in one_error_line(err)
+
+
+def test_a_profile_in_the_wrong_unit_is_refused_before_the_search(cli, mbench, tmp_path):
+    text = mbench.read_text()
+    path = tmp_path / "nounits.prw"
+    path.write_text("\n".join(ln for ln in text.splitlines() if "units.len.f" not in ln))
+    code, _, err = cli("conicity", str(path), "60E1")  # used to hang in the contact search
+    assert code == 2
+    line = one_error_line(err)
+    assert "mm wide, where a wheel profile is about 140 mm" in line
+    assert "millimetres read as metres" in line and "units.len.f" in line
+
+
+@pytest.mark.parametrize(("scale", "needle"), [(1e3, "metres read as millimetres"),
+                                                (1e-3, "micrometres read as mm")])
+def test_an_ascii_wheel_in_another_unit_names_the_mistake(cli, tmp_path, scale, needle):
+    from railstab.geometry.profiles import s1002
+
+    p = s1002(step=1e-3)
+    path = tmp_path / "wheel.txt"
+    # the reader takes mm: metres are 1000 times too small, micrometres 1000 times too large
+    path.write_text("\n".join(f"{float(a) * 1e3 / scale!r} {float(b) * 1e3 / scale!r}"
+                              for a, b in zip(p.lateral, p.height, strict=True)))
+    code, _, err = cli("conicity", str(path), "60E1")
+    assert code == 2
+    line = one_error_line(err)
+    assert "wheel.txt" in line and needle in line
+
+
+def test_decimal_commas_and_extra_columns_in_simpack_points_are_refused(mbench, tmp_path):
+    from railstab.geometry import load_profile
+
+    lines = mbench.read_text().splitlines()
+    k = next(i for i, ln in enumerate(lines) if ln.strip().lower() == "point.begin")
+    k = next(i for i in range(k + 1, len(lines)) if lines[i].split()
+             and not lines[i].strip().startswith("!"))
+    y, z = lines[k].split()[:2]
+    for new, needle in (((f"{y.replace('.', ',')} {z.replace('.', ',')}"), "a comma in a point"),
+                        (f"{y} {z} 1.0 2.0", "expected y z (and an optional weight), got 4")):
+        edited = lines.copy()
+        edited[k] = new
+        path = tmp_path / "w.prw"
+        path.write_text("\n".join(edited) + "\n")
+        with pytest.raises(ValueError, match=re.escape(f"w.prw: line {k + 1}: {needle}")):
+            load_profile(str(path), "wheel")
+    # a uniform weight column (SIMPACK's third column) changes nothing: the same profile
+    edited = [f"{ln} 1.0" if k <= i and ln.split() and ln.split()[0][0] in "-+0123456789."
+              and len(ln.split()) == 2 else ln for i, ln in enumerate(lines)]
+    path.write_text("\n".join(edited) + "\n")
+    a, b = load_profile(str(mbench), "wheel"), load_profile(str(path), "wheel")
+    assert np.array_equal(a.lateral, b.lateral) and np.array_equal(a.height, b.height)
+
+
+@pytest.mark.parametrize(("width", "needle"), [("1m", "wider than the table's half-width"),
+                                               ("0.01mm", "less than the table's step")])
+def test_a_smoothing_that_flattens_or_does_nothing_is_refused(cli, tmp_path, width, needle):
+    code, _, err = cli("contact-table", "S1002", "60E1", "-o", str(tmp_path / "t.csv"),
+                       "--smoothing", width)
+    assert code == 2
+    line = one_error_line(err)
+    assert line.startswith("railstab: error: --smoothing:") and needle in line
+    with pytest.raises(ValueError, match=rf"contact.table_smoothing: .* {needle}"):
+        railstab.load("coach", ["contact.contact_model=rigid",
+                                f"contact.table_smoothing={1.0 if width == '1m' else 1e-5}"])

@@ -260,8 +260,14 @@ def contact_table(
                    rail_cant, radius, radius_right)
     with bar("contact table") as progress:
         progress.add_task("table", total=None)
-        table = make_contact_table(setup, y_max=half, dy=dy, smoothing=width, roll=not no_roll,
-                                   **model)
+        try:
+            table = make_contact_table(setup, y_max=half, dy=dy, smoothing=width,
+                                       roll=not no_roll, **model)
+        except ValueError as exc:
+            text = str(exc)
+            if text.startswith("smoothing width:"):
+                raise ValueError("--smoothing:" + text[len("smoothing width:"):]) from None
+            raise
     table.to_csv(output)
     typer.echo(f"contact table ({table.meta['contact_model']}): {table.n} rows, y = "
                f"{table.y_min * 1e3:+.2f} … {table.y_max * 1e3:+.2f} mm, step "

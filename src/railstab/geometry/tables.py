@@ -324,12 +324,22 @@ class ContactTable:
         over ``width`` (rounded to an odd number of rows; the window shrinks at the ends). This
         spreads the jumps of the rigid contact over ``width``, as an elastic contact patch does
         across a two-point contact, and keeps the table's values within the range of the raw
-        ones. ``width = 0`` returns the table unchanged.
+        ones. ``width = 0`` returns the table unchanged; a width that would do nothing (less
+        than the step) or flatten the table (wider than its half-width, where the window at
+        y = 0 averages both flanges away: Δr → 0) is refused.
         """
         width = _checks.non_negative("smoothing width", width)
-        half = int(round(0.5 * width / self.dy))
-        if half == 0:
+        if width == 0.0:
             return self
+        if width < self.dy:
+            raise ValueError(f"smoothing width: {width * 1e3:.6g} mm is less than the table's "
+                             f"step {self.dy * 1e3:.6g} mm: it would change nothing")
+        if width > self.y_max:
+            raise ValueError(f"smoothing width: {width * 1e3:.6g} mm is wider than the table's "
+                             f"half-width {self.y_max * 1e3:.6g} mm: the running mean would "
+                             "flatten the table (Δr → 0); an elastic patch spreads a jump over a "
+                             "few mm")
+        half = int(round(0.5 * width / self.dy))
         data = self.data.copy()
         cs = np.vstack([np.zeros(N_COLUMNS), np.cumsum(self.data, axis=0)])
         idx = np.arange(self.n)

@@ -134,13 +134,21 @@ def contact_table_for(params: dict[str, Any]) -> ContactTable:
     if params["profile"] == "table":
         return external_table(params)
     load = params.get("elastic_wheel_load") or DEFAULT_ELASTIC_WHEEL_LOAD
-    return _real_table(params["wheel"], params["rail"], params["gauge"], params["inclination"],
-                       params["flange_back_spacing"], params["rolling_radius"],
-                       params["table_half_width"], params["table_step"],
-                       params["table_smoothing"], params.get("contact_model", "rigid"),
-                       float(load), params.get("penetration_ratio", 0.55),
-                       params["young_modulus"], params["poisson_ratio"],
-                       params.get("wheel_worn"), float(params.get("wear", 0.0)))
+    try:
+        return _real_table(params["wheel"], params["rail"], params["gauge"],
+                           params["inclination"], params["flange_back_spacing"],
+                           params["rolling_radius"], params["table_half_width"],
+                           params["table_step"], params["table_smoothing"],
+                           params.get("contact_model", "rigid"), float(load),
+                           params.get("penetration_ratio", 0.55), params["young_modulus"],
+                           params["poisson_ratio"], params.get("wheel_worn"),
+                           float(params.get("wear", 0.0)))
+    except ValueError as exc:
+        text = str(exc)
+        if text.startswith("smoothing width:"):
+            raise ValueError("contact.table_smoothing:" + text[len("smoothing width:"):]) \
+                from None
+        raise
 
 
 def contact_element(params: dict[str, Any],
