@@ -374,3 +374,78 @@ def test_a_smoothing_that_flattens_or_does_nothing_is_refused(cli, tmp_path, wid
     with pytest.raises(ValueError, match=rf"contact.table_smoothing: .* {needle}"):
         railstab.load("coach", ["contact.contact_model=rigid",
                                 f"contact.table_smoothing={1.0 if width == '1m' else 1e-5}"])
+
+
+# ------------------------------------------------------------------ worker processes
+
+def test_the_worker_count_is_capped(cli, tmp_path, monkeypatch):
+    from railstab import limits
+    from railstab.numerics.executors import check_workers
+
+    cores = os.cpu_count() or 1
+    cap = limits.MAX_WORKERS_PER_CORE * cores
+    assert check_workers(None) == cores
+    assert check_workers(cap) == cap
+    assert check_workers(8, points=2) == 2  # never more workers than points
+    with pytest.raises(ValueError, match=rf"--workers: {cap + 1:,} is more than"):
+        check_workers(cap + 1)
+    monkeypatch.chdir(tmp_path)
+    code, _, err = cli("sweep", "bogie6", "--param", "contact.friction=0.2:0.3:2",
+                       "--workers", "10000")
+    assert code == 2
+    assert one_error_line(err).startswith("railstab: error: --workers: 10,000 is more than")
+
+
+def _alive(pid: int) -> bool:
+    try:
+        with open(f"/proc/{pid}/stat") as fh:
+            return fh.read().rsplit(")", 1)[1].split()[0] not in ("Z", "X")
+    except (FileNotFoundError, ProcessLookupError, IndexError):
+        return False
+
+
+@pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="needs Linux /proc")
+def test_workers_die_with_a_killed_parent(tmp_path):
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    script = ("from railstab.numerics.executors import process_pool\n"
+              "pool = process_pool(2)\n"
+              "print(' '.join(str(p) for p in pool._processes), flush=True)\n"
+              "import time; time.sleep(60)\n")
+    env = dict(os.environ)
+    env["PYTHONPATH"] = str(Path(__file__).resolve().parents[1] / "src")
+    proc = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, text=True,
+                            env=env)
+    pids = [int(p) for p in proc.stdout.readline().split()]
+    assert len(pids) == 2 and all(_alive(p) for p in pids)
+    proc.send_signal(signal.SIGKILL)  # no handler runs: only the kernel can stop the workers
+    proc.wait()
+    end = time.monotonic() + 10.0
+    while time.monotonic() < end and any(_alive(p) for p in pids):
+        time.sleep(0.1)
+    assert not any(_alive(p) for p in pids)
+
+
+def test_an_interrupt_during_the_spawn_stops_every_worker(monkeypatch):
+    import signal
+    from concurrent.futures import ProcessPoolExecutor
+
+    from railstab.numerics import executors
+
+    started: list[ProcessPoolExecutor] = []
+    submit = ProcessPoolExecutor.submit
+
+    def interrupted_submit(self, *args, **kwargs):
+        if not started:
+            started.append(self)
+            signal.raise_signal(signal.SIGINT)  # a Ctrl-C half-way through the spawn
+        return submit(self, *args, **kwargs)
+
+    monkeypatch.setattr(ProcessPoolExecutor, "submit", interrupted_submit)
+    with pytest.raises(KeyboardInterrupt):
+        executors.process_pool(2)
+    procs = list((started[0]._processes or {}).values())
+    assert all(not p.is_alive() for p in procs)

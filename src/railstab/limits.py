@@ -85,3 +85,7 @@ def check_bytes(name: str, nbytes: float, limit: int, what: str, hint: str = "")
 #: about 1e100 the laws' arithmetic overflows
 MAX_CREEPAGE = 1.0e6
 MAX_SPIN = 1.0e6
+
+#: worker processes of a local pool per core (``--workers``); a pool is also never larger than
+#: the study's number of points
+MAX_WORKERS_PER_CORE = 4

@@ -45,6 +45,7 @@ import multiprocessing
 import os
 import signal
 import socket
+import sys
 import threading
 import weakref
 from collections.abc import Callable, Iterable, Iterator, Sequence
@@ -131,8 +132,74 @@ def _worker_start(initializer: Callable[[], Any] | None = None) -> None:
     then the pool's own initializer."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    _die_with_parent()
     if initializer is not None:
         initializer()
+
+
+def _die_with_parent() -> None:
+    """Linux: have the kernel send this worker SIGTERM when its parent ends, however it ends
+    (a SIGKILL of the command left 5,551 orphan workers); elsewhere nothing."""
+    if not sys.platform.startswith("linux"):
+        return
+    try:
+        import ctypes
+
+        libc = ctypes.CDLL(None, use_errno=True)
+        parent = os.getppid()
+        libc.prctl(1, int(signal.SIGTERM), 0, 0, 0)  # PR_SET_PDEATHSIG
+        if os.getppid() != parent:  # the parent ended before the request took effect
+            os._exit(0)
+    except (OSError, AttributeError):  # pragma: no cover - no libc
+        pass
+
+
+def check_workers(workers: int | None, points: int | None = None) -> int:
+    """The number of worker processes to start for ``workers`` (default: the cores).
+
+    More than :data:`railstab.limits.MAX_WORKERS_PER_CORE` times the cores is refused
+    (``--workers 10000`` spawned thousands of processes for a 2-point sweep); with ``points``
+    the count is also cut to the number of points, since more workers than tasks only cost
+    their start.
+    """
+    from .. import limits
+
+    cores = os.cpu_count() or 1
+    if workers is None:
+        n = cores
+    else:
+        if isinstance(workers, bool) or int(workers) != workers:
+            raise ValueError(f"--workers: must be a whole number, got {workers!r}")
+        n = int(workers)
+        if n < 1:
+            raise ValueError(f"--workers: must be >= 1, got {workers!r}")
+        cap = limits.MAX_WORKERS_PER_CORE * cores
+        if n > cap:
+            raise ValueError(f"--workers: {n:,} is more than {limits.MAX_WORKERS_PER_CORE} "
+                             f"per core ({cap} on this machine's {cores} cores); the points "
+                             "would only wait for each other")
+    if points is not None:
+        n = max(1, min(n, int(points)))
+    return n
+
+
+@contextmanager
+def _signals_deferred() -> Iterator[list[int]]:
+    """Hold SIGINT and SIGTERM while the body runs (in the main thread): the signals that came
+    are listed, and delivered again once the old handlers are back. Starting worker processes
+    is thus never cut half-way (a Ctrl-C during the spawn printed a traceback)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield []
+        return
+    came: list[int] = []
+    previous = {}
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        previous[sig] = signal.signal(sig, lambda signum, frame: came.append(signum))
+    try:
+        yield came
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
 
 
 #: every process pool made by :func:`process_pool` and still referenced
@@ -183,9 +250,7 @@ def process_pool(workers: int | None = None, *, initializer: Callable[[], Any] |
     ignored); ``preload`` names the modules that a ``forkserver`` imports once (see the module
     docstring for the start method).
     """
-    n = int(workers or os.cpu_count() or 1)
-    if n < 1:
-        raise ValueError(f"--workers: must be >= 1, got {workers!r}")
+    n = check_workers(workers)
     methods = multiprocessing.get_all_start_methods()
     if "fork" in methods and threading.active_count() == 1:
         method = "fork"
@@ -194,15 +259,21 @@ def process_pool(workers: int | None = None, *, initializer: Callable[[], Any] |
     ctx = multiprocessing.get_context(method)
     if method == "forkserver" and preload:
         ctx.set_forkserver_preload(list(preload))
-    pool = ProcessPoolExecutor(max_workers=n, mp_context=ctx,
-                               initializer=functools.partial(_worker_start, initializer))
-    _POOLS.add(pool)
-    try:
-        for f in [pool.submit(_ready) for _ in range(n)]:
-            f.result()
-    except BaseException:
-        terminate_pool(pool)
-        raise
+    with _signals_deferred() as came:
+        pool = ProcessPoolExecutor(max_workers=n, mp_context=ctx,
+                                   initializer=functools.partial(_worker_start, initializer))
+        _POOLS.add(pool)
+        try:
+            for f in [pool.submit(_ready) for _ in range(n)]:
+                f.result()
+        except BaseException:
+            terminate_pool(pool)
+            raise
+        if came:
+            terminate_pool(pool)
+    if came:  # delivered now, to the handlers of the caller (the CLI: exit 130 or 143)
+        signal.raise_signal(came[0])
+        raise KeyboardInterrupt  # pragma: no cover - a handler that did not raise
     return pool
 
 
@@ -318,14 +389,15 @@ def _is_dask_client(obj: Any) -> bool:
 
 @contextmanager
 def study_executor(executor: Any = None, workers: int | None = None,
-                   connect_timeout: float = 10.0, *, preload: Sequence[str] = ()
-                   ) -> Iterator[Executor]:
+                   connect_timeout: float = 10.0, *, preload: Sequence[str] = (),
+                   points: int | None = None) -> Iterator[Executor]:
     """An executor for one study (see the module docstring); cleaned up on exit.
 
-    ``preload``: modules a ``forkserver`` pool imports once (see :func:`process_pool`).
+    ``preload``: modules a ``forkserver`` pool imports once (see :func:`process_pool`);
+    ``points``: the study's tasks, which bound the local pool's size (:func:`check_workers`).
     """
-    if workers is not None and int(workers) < 1:
-        raise ValueError(f"--workers: must be >= 1, got {workers!r}")
+    if workers is not None:
+        workers = check_workers(workers, points)
     if isinstance(executor, Executor):
         yield executor
         return
@@ -339,7 +411,8 @@ def study_executor(executor: Any = None, workers: int | None = None,
         yield SerialExecutor()
         return
     if kind == "local":
-        pool = process_pool(workers, preload=preload)
+        pool = process_pool(workers if workers is not None else check_workers(None, points),
+                            preload=preload)
         try:
             yield pool
         except BaseException:  # an interrupt or an error: stop the workers, do not wait

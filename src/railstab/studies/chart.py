@@ -348,7 +348,8 @@ def stability_chart(model: Any, wheels: Sequence[str], rails: Sequence[str], *,
     tasks = [ChartTask(c, PointTask(i, base, tuple(c.overrides()), method_of[m]))
              for i, (c, m) in enumerate((c, m) for c in cases for m in meths)]
     points: dict[tuple[int, str], dict[str, Any]] = {}
-    with study_executor(executor, workers, preload=PRELOAD + ("railstab.studies.chart",)) as ex:
+    with study_executor(executor, workers, preload=PRELOAD + ("railstab.studies.chart",),
+                        points=len(tasks)) as ex:
         where = describe(ex)
         if progress is not None:
             progress(0, len(tasks))

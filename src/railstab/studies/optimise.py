@@ -363,7 +363,8 @@ def optimise(model: Any, bounds: Mapping[str, tuple[float, float]],
     out_dir = None if output is None else Path(output)
     if out_dir is not None and out_dir.exists() and not out_dir.is_dir():
         raise ValueError(f"-o/--output: {out_dir} is a file; optimise writes a directory")
-    with study_executor(executor, workers, preload=PRELOAD) as ex:
+    with study_executor(executor, workers, preload=PRELOAD,
+                        points=int(popsize) * len(keys)) as ex:
         where = describe(ex)
         journal = Journal(out_dir / "journal.jsonl", "optimisation", study, fp, resume) \
             if out_dir is not None else NullJournal()

@@ -315,7 +315,7 @@ def sensitivity(model: Any, method: str | Method = "quasilinear", amplitude: flo
     for j, par in enumerate(pars):
         tasks.append(PointTask(2 * j + 1, base, tuple(par.overrides(base, 1.0 + h)), meth, fp))
         tasks.append(PointTask(2 * j + 2, base, tuple(par.overrides(base, 1.0 - h)), meth, fp))
-    with study_executor(executor, workers, preload=PRELOAD) as ex:
+    with study_executor(executor, workers, preload=PRELOAD, points=len(tasks)) as ex:
         where = describe(ex)
         journal = Journal(journal_path(Path(output)), "sensitivity", study, fp, resume) \
             if output is not None else NullJournal()

@@ -246,7 +246,7 @@ def sweep(model: Any, params: Mapping[str, Any], method: str | Method = "quasili
     values = {t.index: {a.key: float(a.values[i]) for a, i in zip(axes, combo, strict=True)}
               for t, combo in zip(tasks, itertools.product(*[range(a.values.size)
                                                               for a in axes]), strict=True)}
-    with study_executor(executor, workers, preload=PRELOAD) as ex:
+    with study_executor(executor, workers, preload=PRELOAD, points=len(tasks)) as ex:
         where = describe(ex)
         journal = Journal(journal_path(Path(output)), "sweep", study, fp, resume) \
             if output is not None else NullJournal()
