@@ -97,9 +97,15 @@ def _setup(wheel: str, rail: str, wheel_right: str | None, rail_right: str | Non
         raise ValueError(f"--gauge: {gauge} must exceed --flange-back {flange_back} (the "
                          "flanges must fit between the rails)")
     w = load_profile(wheel, "wheel")
-    r = load_profile(rail, "rail", rail_cant=cant)
+    try:
+        r = load_profile(rail, "rail", rail_cant=cant)
+        rr = load_profile(rail_right, "rail", rail_cant=cant) if rail_right else None
+    except ValueError as exc:
+        text = str(exc)
+        if text.startswith("rail_cant:"):
+            raise ValueError("--rail-cant:" + text[len("rail_cant:"):]) from None
+        raise
     wr = load_profile(wheel_right, "wheel") if wheel_right else None
-    rr = load_profile(rail_right, "rail", rail_cant=cant) if rail_right else None
     try:
         return TrackSetup(w, r, wheel_right=wr, rail_right=rr, **values)
     except ValueError as exc:

@@ -333,11 +333,18 @@ def load_profile(spec: str | Path | Profile, kind: str, *, rail_cant: float = 0.
     kind : {"wheel", "rail"}
         The expected kind.
     rail_cant : float
-        For rail files: the cant already in the data [rad].
+        For rail files: the cant already in the data [rad]; refused (``ValueError``) for a
+        built-in rail or a wheel, where it would do nothing.
     origin : str or None
         For wheel files: see :func:`read_ascii`.
     """
     _checks.one_of("kind", kind, ("wheel", "rail"))
+    rail_cant = _checks.finite("rail_cant", rail_cant)
+    if rail_cant != 0.0 and not _is_rail_file(spec, kind):
+        what = spec.name if isinstance(spec, Profile) else _checks.excerpt(str(spec))
+        raise ValueError(f"rail_cant: {rail_cant:.6g} rad would do nothing on {kind} {what}: it "
+                         "is the cant already contained in the data of a rail file; a built-in "
+                         "rail is upright (the track's inclination cants it)")
     if isinstance(spec, Profile):
         prof = spec
     else:
@@ -370,6 +377,15 @@ def load_profile(spec: str | Path | Profile, kind: str, *, rail_cant: float = 0.
     if prof.kind != kind:
         raise ValueError(f"{kind} {prof.name!r}: is a {prof.kind} profile")
     return prof
+
+
+def _is_rail_file(spec: str | Path | Profile, kind: str) -> bool:
+    """``spec`` names a rail file (not a built-in name nor a Profile): where a cant in the data
+    means something."""
+    if kind != "rail" or isinstance(spec, Profile):
+        return False
+    low = str(spec).strip().lower()
+    return not (low in ("s1002", "60e1", "uic60") or low.startswith(("conical:", "simple:")))
 
 
 def _number(text: str, kind: str) -> float:
