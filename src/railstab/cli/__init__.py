@@ -14,6 +14,7 @@ import os
 import signal
 import sys
 import threading
+from typing import Any
 
 import typer
 
@@ -100,8 +101,44 @@ def run(argv: list[str] | None = None) -> int:
         _RAISED.clear()
 
 
+def _repeated_option(argv: list[str]) -> None:
+    """Refuse an option that takes one value and is given twice (``-o a.csv -o b.csv`` kept
+    only the last, silently); options meant to repeat (``--set``, ``--param``) may."""
+    command: Any = typer.main.get_command(app)  # typer's own click: duck-typed
+    args = list(argv)
+    while hasattr(command, "commands") and args and args[0] in command.commands:
+        command = command.commands[args.pop(0)]
+    if hasattr(command, "commands"):
+        return
+    names: dict[str, Any] = {}
+    for param in command.params:
+        if getattr(param, "param_type_name", "") == "option" and not param.multiple \
+                and not getattr(param, "is_flag", False) and not getattr(param, "count", False):
+            for opt in param.opts + param.secondary_opts:
+                names[opt] = param
+    seen: dict[int, list[str]] = {}
+    skip = False
+    for token in args:
+        if token == "--":
+            break
+        if skip:  # the value of an option
+            skip = False
+            continue
+        opt = token.split("=", 1)[0] if token.startswith("--") else token
+        param = names.get(opt)
+        if param is None:
+            continue
+        skip = "=" not in token
+        seen.setdefault(id(param), []).append(token)
+        if len(seen[id(param)]) > 1:
+            label = "/".join(param.opts)
+            raise ValueError(f"{label}: given {len(seen[id(param)])} times; it takes one value "
+                             "(only the last would be used): give it once")
+
+
 def _run(argv: list[str] | None) -> int:
     try:
+        _repeated_option(list(sys.argv[1:] if argv is None else argv))
         result = app(args=argv, prog_name="railstab", standalone_mode=False)
     except typer.Exit as exc:
         return int(exc.exit_code)
