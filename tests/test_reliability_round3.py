@@ -449,3 +449,49 @@ def test_an_interrupt_during_the_spawn_stops_every_worker(monkeypatch):
         executors.process_pool(2)
     procs = list((started[0]._processes or {}).values())
     assert all(not p.is_alive() for p in procs)
+
+
+# ------------------------------------------------------------------ options accepted and ignored
+
+def test_a_rail_cant_on_a_built_in_rail_is_refused(cli):
+    code, _, err = cli("conicity", "S1002", "60E1", "--rail-cant", "1:20")
+    assert code == 2
+    line = one_error_line(err)
+    assert line.startswith("railstab: error: --rail-cant:") and "'60E1'" in line
+    from railstab.geometry import load_profile
+
+    with pytest.raises(ValueError, match="rail_cant: .* would do nothing"):
+        load_profile("60E1", "rail", rail_cant=0.05)
+    assert load_profile("60E1", "rail", rail_cant=0.0).name  # no cant: fine
+
+
+@pytest.mark.parametrize(("args", "option"), [
+    (["eigen", "bogie6", "--speeds", "100,200", "-o", "a.csv", "-o", "b.csv"], "-o/--output"),
+    (["eigen", "bogie6", "--speeds", "100,200", "--output=a.csv", "-o", "b.csv"],
+     "-o/--output"),
+    (["critical", "bogie6", "--method", "linear", "--method", "quasilinear"], "--method"),
+])
+def test_an_option_given_twice_is_refused(cli, tmp_path, monkeypatch, args, option):
+    monkeypatch.chdir(tmp_path)
+    code, _, err = cli(*args)
+    assert code == 2
+    assert one_error_line(err).startswith(f"railstab: error: {option}: given 2 times")
+    assert not list(tmp_path.iterdir())
+
+
+def test_options_meant_to_repeat_still_repeat(cli):
+    code, out, err = cli("critical", "bogie6", "--set", "contact.friction=0.3", "--set",
+                         "contact.friction=0.2", "--json")
+    assert code == 0, err
+    code2, out2, _ = cli("critical", "bogie6", "--json")  # bogie6's own μ is 0.2
+    assert out == out2
+
+
+def test_an_irregularity_too_short_to_be_seen_is_refused(cli):
+    # 1e-6 m at 50 m/s passes in 2e-8 s: the integrator steps over it
+    code, _, err = cli("simulate", "bogie6", "--speed", "50", "--irregularity", "5mm",
+                       "--wavelength", "1e-6m")
+    assert code == 2
+    line = one_error_line(err)
+    assert line.startswith("railstab: error: --wavelength: 1e-06 m passes under a wheelset in "
+                           "2e-08 s at 50 m/s")

@@ -131,6 +131,11 @@ def simulate(
               "with --irregularity")
     irr = _length("--irregularity", irregularity, 0.0, allow_zero=True)
     wave = _length("--wavelength", wavelength or "20m")
+    if irr > 0.0 and wave / v < 10.0 * dt_out:
+        raise ValueError(f"--wavelength: {wave:.6g} m passes under a wheelset in {wave / v:.3g} s "
+                         f"at {v:.6g} m/s, less than 10 samples of --dt {dt_out:.3g} s: the run "
+                         f"would step over it (the same run as no irregularity); give at least "
+                         f"{10.0 * dt_out * v:.3g} m or a smaller --dt")
     vehicle = load_model(model, set_, clearance)
     check_history(vehicle, duration, dt_out, "--time")
     if output:
