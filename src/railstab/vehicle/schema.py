@@ -76,6 +76,10 @@ def _construct_int(loader: yaml.SafeLoader, node: yaml.ScalarNode) -> YamlInt:
     body = text.replace("_", "")
     sign = -1 if body.startswith("-") else 1
     body = body.lstrip("+-")
+    if len(body) > MAX_INT_DIGITS:
+        raise YamlValueError(f"line {node.start_mark.line + 1}: an integer of {len(body):,} "
+                             f"digits ({excerpt(text, 30)}); more than {MAX_INT_DIGITS} is no "
+                             "physical value")
     if body.startswith("0x"):
         value = int(body[2:], 16)
     elif body.startswith("0o"):
@@ -101,8 +105,17 @@ def _construct_float(loader: yaml.SafeLoader, node: yaml.ScalarNode) -> YamlFloa
     return out
 
 
-class DuplicateKeyError(ValueError):
-    """A mapping of a YAML document names a key twice (:func:`load_yaml` adds the source)."""
+class YamlValueError(ValueError):
+    """A value of a YAML document that cannot be read (:func:`load_yaml` adds the source)."""
+
+
+class DuplicateKeyError(YamlValueError):
+    """A mapping of a YAML document names a key twice."""
+
+
+#: digits of the longest integer a vehicle file may write (Python refuses 4,300 with a message
+#: about sys.set_int_max_str_digits; no SI value needs more than a few dozen)
+MAX_INT_DIGITS = 100
 
 
 def _construct_mapping(loader: yaml.SafeLoader, node: yaml.MappingNode, deep: bool = False):
@@ -225,7 +238,7 @@ def load_yaml(text: str, where: str = "YAML"):
             return loader.construct_document(node)
         except RecursionError:
             raise ValueError(f"{where}: nested too deeply") from None
-        except DuplicateKeyError as exc:
+        except YamlValueError as exc:
             raise ValueError(f"{where}: {exc}") from None
     finally:
         loader.dispose()
