@@ -328,6 +328,7 @@ def probe_scheduler(address: str, timeout: float = 10.0) -> dict[str, Any]:
 
     async def ask() -> Any:
         comm = await connect(address, timeout=timeout)
+        box["connected"] = True
         try:
             await comm.write({"op": "identity", "reply": True})
             return await comm.read()
@@ -351,12 +352,27 @@ def probe_scheduler(address: str, timeout: float = 10.0) -> dict[str, Any]:
     if "error" in box:
         exc = box["error"]
         text = str(exc).strip().splitlines()
+        if box.get("connected") or _accepts(address, timeout):  # it took the connection, and
+            # its answer made no sense (a length header of 2.82 EiB, a frame cut short, ...)
+            raise ValueError(f"--executor: {address} answered, but not in the Dask protocol "
+                             f"(its reply could not be read: {type(exc).__name__}); is it a "
+                             "scheduler's address?")
         raise ValueError(f"--executor: cannot reach the Dask scheduler at {address} "
                          f"({text[0] if text else type(exc).__name__})")
     reply = box.get("reply")
     if not isinstance(reply, dict) or reply.get("type") != "Scheduler":
         raise ValueError(f"--executor: {address} answered, but not as a Dask scheduler")
     return reply
+
+
+def _accepts(address: str, timeout: float) -> bool:
+    """Something accepts a TCP connection at ``address`` (``tcp://HOST:PORT``)."""
+    host, _, port = address.split("://", 1)[-1].rpartition(":")
+    try:
+        socket.create_connection((host.strip("[]"), int(port)), timeout=min(timeout, 5.0)).close()
+    except (OSError, ValueError):
+        return False
+    return True
 
 
 def dask_client(address: str, timeout: float = 10.0):
