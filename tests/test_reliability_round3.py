@@ -495,3 +495,87 @@ def test_an_irregularity_too_short_to_be_seen_is_refused(cli):
     line = one_error_line(err)
     assert line.startswith("railstab: error: --wavelength: 1e-06 m passes under a wheelset in "
                            "2e-08 s at 50 m/s")
+
+
+# ------------------------------------------------------------------ unclear messages
+
+@pytest.fixture(params=[b"\xff" * 64, b"\x01\x00\x00\x00\x00\x00\x00\x00\x05", b"HTTP/1.0 400"])
+def garbage_server(request):
+    """A TCP server that answers every connection with these bytes, then closes it."""
+    import socket
+    import threading
+
+    sock = socket.socket()
+    sock.bind(("127.0.0.1", 0))
+    sock.listen(8)
+    stop = threading.Event()
+
+    def serve():
+        sock.settimeout(0.2)
+        while not stop.is_set():
+            try:
+                conn, _ = sock.accept()
+            except OSError:
+                continue
+            try:
+                conn.sendall(request.param)
+            finally:
+                conn.close()
+
+    thread = threading.Thread(target=serve, daemon=True)
+    thread.start()
+    yield sock.getsockname()[1]
+    stop.set()
+    thread.join(2.0)
+    sock.close()
+
+
+def test_a_dask_address_that_answers_garbage_says_so(garbage_server):
+    pytest.importorskip("distributed")
+    from railstab.numerics.executors import dask_client
+
+    with pytest.raises(ValueError, match=rf"--executor: tcp://127.0.0.1:{garbage_server} "
+                                         r"(answered, but not in the Dask protocol|answered, but "
+                                         r"not as a Dask scheduler)"):
+        dask_client(f"tcp://127.0.0.1:{garbage_server}", timeout=2.0)
+
+
+@pytest.mark.parametrize(("args", "needles"), [
+    (["critical", "bogie6", "--set", "contact.rolling_radius=1e-9"],
+     ["contact.conicity", "contact.rolling_radius 1e-09 m"]),
+    (["critical", "bogie6", "--set", "contact.conicity=1e6"],
+     ["contact.conicity: 1e+06", "contact.table_half_width"]),
+    (["critical", "bogie6", "--v-max", "1e308"],
+     ["--v-max: 1e+308 km/h is more than the limit of 3,600 km/h"]),
+    (["element-loop", "coach_yd", "--element", "yaw_damper_frame1", "--amplitude", "2mm",
+      "--frequency", "1e308Hz"], ["--frequency: 1e+308 Hz is more than the limit"]),
+    (["hertz", "--wheel-radius", "-460mm", "--rail-radius", "300mm"],
+     ["--wheel-radius: must be > 0", "-460mm"]),
+    (["hertz", "--wheel-radius", "460mm", "--rail-radius", "300mm",
+      "--wheel-profile-radius", "-200mm"], ["--wheel-profile-radius: -200mm"]),
+])
+def test_messages_name_the_key_or_option_and_the_value(cli, args, needles):
+    code, _, err = cli(*args)
+    assert code == 2
+    line = one_error_line(err)
+    for needle in needles:
+        assert needle in line, line
+
+
+def test_a_huge_integer_in_a_vehicle_file_names_file_and_line(cli, tmp_path):
+    from railstab.vehicle.load import read_parameters, to_yaml
+
+    lines = to_yaml(read_parameters("bogie6")).splitlines()
+    at = next(i for i, ln in enumerate(lines) if ln.strip() == "mass: 2500.0")
+    lines[at] = lines[at].replace("2500.0", "1" * 5000)
+    path = tmp_path / "big.yaml"
+    path.write_text("\n".join(lines) + "\n")
+    code, _, err = cli("critical", str(path))
+    assert code == 2
+    line = one_error_line(err)
+    assert f"big.yaml: line {at + 1}: an integer of 5,000 digits" in line and len(line) < 300
+
+
+def test_the_linear_search_sizes_its_scan():
+    with pytest.raises(ValueError, match=r"v_max: .* speeds \(a scan of 1 to 1e\+308 m/s"):
+        critical_speed(railstab.load("bogie6"), v_max=1e308)

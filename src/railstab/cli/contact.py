@@ -77,6 +77,9 @@ def _radius_curvature(name: str, text: str) -> float:
     radius = parse_length(name, text)
     if radius == 0.0:
         raise ValueError(f"{name}: radius must not be 0 (use inf for a flat profile)")
+    if radius < 0.0 and name != "--wheel-profile-radius":
+        raise ValueError(f"{name}: must be > 0 (a wheel and a rail head are convex), got "
+                         f"{text}")
     return 1.0 / radius
 
 
@@ -108,11 +111,18 @@ def _hertz(A: str | None, B: str | None, wheel_radius: str | None,
         if by_radii:
             raise ValueError("--wheel-radius and --rail-radius must be given together")
         raise ValueError(f"give the contact: {ways}")
-    return hertz_from_curvatures(
-        _radius_curvature("--wheel-radius", wheel_radius),
-        _radius_curvature("--wheel-profile-radius", wheel_profile_radius or "inf"),
-        0.0, _radius_curvature("--rail-radius", rail_radius), N, **material,
-    )
+    try:
+        return hertz_from_curvatures(
+            _radius_curvature("--wheel-radius", wheel_radius),
+            _radius_curvature("--wheel-profile-radius", wheel_profile_radius or "inf"),
+            0.0, _radius_curvature("--rail-radius", rail_radius), N, **material,
+        )
+    except ValueError as exc:
+        if "wheel_kx + rail_kx" in str(exc) or "wheel_ky + rail_ky" in str(exc):
+            raise ValueError(f"--wheel-profile-radius: {wheel_profile_radius} makes the contact "
+                             f"concave across the rail ({exc}); a hollow wheel needs a "
+                             "rail-head radius smaller than its own") from None
+        raise
 
 
 def _echo_json(data: Any) -> None:

@@ -14,6 +14,7 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
+from .. import limits
 from ..io.units import SPEED_UNITS, TIME_UNITS, parse_length, parse_quantity
 from .app import app
 from .common import (
@@ -70,7 +71,8 @@ def _method_options(method: str, amplitude: str | None, amplitudes: str | None,
                              f"{method})")
         opts["amplitudes"] = tuple(branch_amplitudes(amplitudes))
     if v_max is not None:
-        opts["v_max"] = parse_quantity("--v-max", v_max, SPEED_UNITS, "km/h")
+        opts["v_max"] = limits.check_speed("--v-max", parse_quantity("--v-max", v_max,
+                                                                     SPEED_UNITS, "km/h"))
     return amp, opts
 
 

@@ -46,6 +46,10 @@ def element_loop_command(
     freq = parse_quantity("--frequency", frequency, FREQUENCY_UNITS, "Hz")
     if freq <= 0.0:
         raise ValueError(f"--frequency: must be > 0, got {frequency!r}")
+    if freq > limits.MAX_LOOP_FREQUENCY:
+        raise ValueError(f"--frequency: {freq:.6g} Hz is more than the limit of "
+                         f"{limits.MAX_LOOP_FREQUENCY:g} Hz (vehicle dynamics lies below about "
+                         "100 Hz)")
     if samples < 16:
         raise ValueError(f"--samples: must be >= 16, got {samples!r}")
     limits.check_count("--samples", samples, limits.MAX_LOOP_SAMPLES, "samples", " per period")

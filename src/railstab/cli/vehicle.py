@@ -159,7 +159,8 @@ def critical(
     check_outputs(("--plot", plot, FIGURE))
     v_hi = None
     if v_max is not None:
-        v_hi = parse_quantity("--v-max", v_max, SPEED_UNITS, "km/h")
+        v_hi = limits.check_speed("--v-max", parse_quantity("--v-max", v_max, SPEED_UNITS,
+                                                            "km/h"))
         if v_hi <= V_MIN:
             raise ValueError(f"--v-max: must exceed {V_MIN:g} m/s, got {v_max!r}")
     vehicle = load_model(model, set_, clearance)

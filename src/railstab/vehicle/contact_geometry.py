@@ -27,12 +27,20 @@ from .wheel_rail import WheelRailContact, make_contact
 
 def conical_table(params: dict[str, Any]) -> ContactTable:
     """Analytic table of a conical wheelset on knife-edge rails (rail-head radius for Hertz)."""
-    return ContactTable.conical(
-        params["conicity"], params["rolling_radius"],
-        contact_half_distance=params["contact_half_distance"],
-        y_max=params["table_half_width"], dy=params["table_step"],
-        rail_radius=params["rail_head_radius"],
-    )
+    try:
+        return ContactTable.conical(
+            params["conicity"], params["rolling_radius"],
+            contact_half_distance=params["contact_half_distance"],
+            y_max=params["table_half_width"], dy=params["table_step"],
+            rail_radius=params["rail_head_radius"],
+        )
+    except ValueError as exc:
+        if "conicity * y_max" not in str(exc):
+            raise
+        raise ValueError(f"contact.conicity: {params['conicity']:.6g} over the table's "
+                         f"±{params['table_half_width'] * 1e3:.4g} mm (contact.table_half_width)"
+                         f" changes the radius by more than half of contact.rolling_radius "
+                         f"{params['rolling_radius']:.6g} m ({exc})") from None
 
 
 #: static wheel load of the elastic contact patch when the vehicle file gives none [N]

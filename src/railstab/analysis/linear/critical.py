@@ -178,6 +178,9 @@ def critical_speed(model: VehicleModel, v_min: float = V_MIN, v_max: float = V_M
         raise ValueError(f"v_max must exceed v_min, got {v_hi!r} <= {v_lo!r}")
     positive("step", step)
     positive("tol", tol)
+    limits.check_count("v_max", (v_hi - v_lo) / step + 1.0, limits.MAX_EIGEN_SPEEDS,
+                       f"speeds (a scan of {v_lo:g} to {v_hi:.6g} m/s by {step:g} m/s)",
+                       "; lower v_max or raise step")
     settings = {"v_min_ms": v_lo, "v_max_ms": v_hi, "scan_step_ms": step, "rel_tol": tol,
                 "geometry_linearisation": model.contact.linearisation,
                 "creep_law": model.contact.law}
