@@ -579,3 +579,37 @@ def test_a_huge_integer_in_a_vehicle_file_names_file_and_line(cli, tmp_path):
 def test_the_linear_search_sizes_its_scan():
     with pytest.raises(ValueError, match=r"v_max: .* speeds \(a scan of 1 to 1e\+308 m/s"):
         critical_speed(railstab.load("bogie6"), v_max=1e308)
+
+
+# ------------------------------------------------------------------ the Python API
+
+def test_the_methods_take_a_model_name_as_the_studies_do():
+    from railstab.analysis.linear import eigen_sweep
+    from railstab.analysis.linear.modes import eigen
+
+    model = railstab.load("wickens")
+    assert critical_speed("wickens").critical_speed_ms == \
+        critical_speed(model).critical_speed_ms
+    speeds = np.array([10.0, 20.0])
+    assert np.array_equal(eigen_sweep("wickens", speeds).eigenvalues,
+                          eigen_sweep(model, speeds).eigenvalues)
+    assert eigen("wickens", 20.0).least_damped().eigenvalue == \
+        eigen(model, 20.0).least_damped().eigenvalue
+    with pytest.raises(TypeError, match=r"model: must be a VehicleModel .* got int 3"):
+        critical_speed(3)
+
+
+def test_a_positional_dt_out_is_refused_by_simulate():
+    from railstab.analysis.nonlinear import simulate
+
+    with pytest.raises(TypeError, match=r"perturbation: must be a Perturbation .* got float "
+                                        r"0.005; the output step is the keyword dt_out="):
+        simulate(railstab.load("bogie6"), 50.0, 1.0, 0.005)
+
+
+def test_a_range_text_for_eigen_sweep_names_the_argument():
+    from railstab.analysis.linear import eigen_sweep
+
+    with pytest.raises(ValueError, match=r"speeds: must be an array of speeds \[m/s\], got the "
+                                         r"text '10:20:1'"):
+        eigen_sweep(railstab.load("bogie6"), "10:20:1")

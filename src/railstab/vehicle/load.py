@@ -106,6 +106,19 @@ def load(model: str | Path | dict[str, Any],
     return build_model(read_parameters(model, overrides))
 
 
+def as_model(model: Any, name: str = "model") -> VehicleModel:
+    """``model`` as a :class:`VehicleModel`: one as it is, a built-in name, a vehicle file or a
+    parameter dict loaded (as the studies take them). Anything else is a ``TypeError`` that
+    says what to pass."""
+    if isinstance(model, VehicleModel):
+        return model
+    if isinstance(model, (str, Path, dict)):
+        return load(model)
+    raise TypeError(f"{name}: must be a VehicleModel (railstab.load(...)), a built-in name "
+                    f"({', '.join(BUILTIN)}), the path of a vehicle file or a parameter dict; "
+                    f"got {type(model).__name__} {excerpt(model)}")
+
+
 def to_yaml(params: dict[str, Any]) -> str:
     """The parameters as an editable YAML vehicle file (SI units)."""
     header = (

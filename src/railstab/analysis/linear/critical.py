@@ -22,6 +22,7 @@ from scipy.optimize import brentq, linear_sum_assignment
 
 from ... import limits
 from ..._checks import increasing_positive, positive
+from ...vehicle.load import as_model
 from ...vehicle.model import VehicleModel
 from ..results import CriticalSpeedResult
 from .modes import KMH, eigen, modes_of, state_matrix
@@ -87,6 +88,11 @@ def eigen_sweep(model: VehicleModel, speeds: np.ndarray,
     At most :data:`railstab.limits.MAX_EIGEN_SPEEDS` speeds; ``progress(done, total)`` is called
     after every speed.
     """
+    model = as_model(model)
+    if isinstance(speeds, (str, bytes)):
+        raise ValueError(f"speeds: must be an array of speeds [m/s], got the text {speeds!r}"[:200]
+                         + " (a START:STOP:STEP text is for the command line; here use "
+                           "numpy.arange or numpy.linspace)")
     limits.check_count("speeds", np.size(speeds), limits.MAX_EIGEN_SPEEDS, "speeds",
                        " of one eigenvalue sweep; use a coarser step")
     speeds = increasing_positive("speeds", speeds)
@@ -172,6 +178,7 @@ def critical_speed(model: VehicleModel, v_min: float = V_MIN, v_max: float = V_M
         ``critical_speed_ms`` None when the model is stable up to ``v_max`` (converged) or
         already unstable at ``v_min`` (not converged); ``mode`` the mode that becomes unstable.
     """
+    model = as_model(model)
     v_lo = positive("v_min", v_min)
     v_hi = positive("v_max", v_max)
     if v_hi <= v_lo:

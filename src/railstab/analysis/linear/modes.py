@@ -221,7 +221,11 @@ class EigenAnalysis:
 
 
 def eigen(model: VehicleModel, speed: float) -> EigenAnalysis:
-    """Eigen-analysis of the Taylor-linearised model at ``speed`` [m/s]."""
+    """Eigen-analysis of the Taylor-linearised model at ``speed`` [m/s] (``model``: a
+    VehicleModel, or what :func:`railstab.vehicle.load.as_model` takes)."""
+    from ...vehicle.load import as_model
+
+    model = as_model(model)
     v = positive("speed", speed)
     lam, vec = np.linalg.eig(state_matrix(model, v))
     keep = lam.imag > 1e-6 * np.maximum(1.0, np.abs(lam))

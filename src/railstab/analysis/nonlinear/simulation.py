@@ -411,9 +411,16 @@ def simulate(model: VehicleModel, speed: float, duration: float = 10.0,
         or initial state beyond the contact table, a history larger than
         :data:`railstab.limits.MAX_HISTORY_BYTES`.
     """
+    from ...vehicle.load import as_model
+
+    model = as_model(model)
     v = positive("speed", speed)
     t_end = positive("duration", duration)
     one_of("method", method, ("dopri5", "rk4"))
+    if perturbation is not None and not isinstance(perturbation, Perturbation):
+        raise TypeError(f"perturbation: must be a Perturbation (or None), got "
+                        f"{type(perturbation).__name__} {perturbation!r:.40}; the output step "
+                        "is the keyword dt_out=")
     pert = perturbation or Perturbation()
     crit = criterion or HuntingCriterion()
     window = crit.window(t_end)

@@ -180,8 +180,10 @@ def quasilinear_critical_speed(model: VehicleModel, amplitude: float | None = No
         ``critical_speed_ms`` None when no cycle was found in [v_min, v_max] (``message``
         says why); ``converged`` False when an iteration did not converge.
     """
+    from ...vehicle.load import as_model
     from .fold import amplitude_range, fold_search
 
+    model = as_model(model)
     lo, hi = positive("v_min", v_min), positive("v_max", v_max)
     if hi <= lo:
         raise ValueError(f"v_max must exceed v_min, got {hi!r} <= {lo!r}")
