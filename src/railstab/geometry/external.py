@@ -62,7 +62,6 @@ import numpy as np
 from .. import _checks, limits
 from ..records import atomic_open
 from .tables import (
-    _FORMAT_LINE,
     COL_A_LEFT,
     COL_A_RIGHT,
     COL_B_LEFT,
@@ -85,6 +84,7 @@ from .tables import (
     COL_Z,
     COL_ZC_LEFT,
     COL_ZC_RIGHT,
+    FORMAT_LINE,
     N_COLUMNS,
     ContactTable,
     copy_primary_to_secondary,
@@ -179,7 +179,7 @@ def read_table_csv(path: str | Path, *, dy: float | None = None,
     """
     path = Path(path)
     lines = path.read_text(encoding="utf-8").splitlines()
-    if lines and lines[0].strip() == _FORMAT_LINE:
+    if lines and lines[0].strip() == FORMAT_LINE:
         return _own_table(path, dy)
     settings: dict[str, float] = {}
     k = 0

@@ -98,7 +98,7 @@ COL_YC2_LEFT, COL_YC2_RIGHT = 26, 27
 COL_A2_LEFT, COL_B2_LEFT, COL_A2_RIGHT, COL_B2_RIGHT = 28, 29, 30, 31
 assert COLUMNS.index("b2_right") == COL_B2_RIGHT == N_COLUMNS - 1
 
-_FORMAT_LINE = "# railstab contact table, format 1"
+FORMAT_LINE = "# railstab contact table, format 1"
 
 #: optional per-row data an external contact table may carry beside the geometry
 #: (:attr:`ContactTable.extra`): the table's own normal load of each wheel [N], the semi-axes
@@ -368,7 +368,7 @@ class ContactTable:
         header = ",".join(f"{name} [{UNITS[name]}]" for name in COLUMNS)
         meta = json.dumps(self.meta, sort_keys=True, default=_json_default)
         with atomic_open(path, "w") as fh:  # a failed write leaves an old file as it was
-            fh.write(f"{_FORMAT_LINE}\n# meta = {meta}\n{header}\n")
+            fh.write(f"{FORMAT_LINE}\n# meta = {meta}\n{header}\n")
             np.savetxt(fh, self.data, delimiter=",", fmt="%.17g")
         return path
 
