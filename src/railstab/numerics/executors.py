@@ -126,29 +126,32 @@ def parse_executor(spec: str) -> tuple[str, str | None]:
     raise ValueError(f"--executor: must be local, serial or dask://HOST:PORT; got {spec!r}")
 
 
-def _worker_start(initializer: Callable[[], Any] | None = None) -> None:
+def _worker_start(initializer: Callable[[], Any] | None = None,
+                  parent: int | None = None) -> None:
     """Start of every pool worker: ignore SIGINT (the parent handles interrupts and terminates
     the workers), die at once on SIGTERM (whatever handler the parent had when it forked),
     then the pool's own initializer."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
-    _die_with_parent()
+    _die_with_parent(parent)
     if initializer is not None:
         initializer()
 
 
-def _die_with_parent() -> None:
+def _die_with_parent(parent: int | None = None) -> None:
     """Linux: have the kernel send this worker SIGTERM when its parent ends, however it ends
-    (a SIGKILL of the command left 5,551 orphan workers); elsewhere nothing."""
+    (a SIGKILL of the command left 5,551 orphan workers); elsewhere nothing. ``parent``: the
+    pid the worker was forked from, when known (a parent that ended before the request took
+    effect is then seen: the worker ends at once)."""
     if not sys.platform.startswith("linux"):
         return
     try:
         import ctypes
 
         libc = ctypes.CDLL(None, use_errno=True)
-        parent = os.getppid()
+        expected = os.getppid() if parent is None else parent
         libc.prctl(1, int(signal.SIGTERM), 0, 0, 0)  # PR_SET_PDEATHSIG
-        if os.getppid() != parent:  # the parent ended before the request took effect
+        if os.getppid() != expected:  # the parent ended before the request took effect
             os._exit(0)
     except (OSError, AttributeError):  # pragma: no cover - no libc
         pass
@@ -260,8 +263,10 @@ def process_pool(workers: int | None = None, *, initializer: Callable[[], Any] |
     if method == "forkserver" and preload:
         ctx.set_forkserver_preload(list(preload))
     with _signals_deferred() as came:
+        parent = os.getpid() if method == "fork" else None  # forkserver: the server's child
         pool = ProcessPoolExecutor(max_workers=n, mp_context=ctx,
-                                   initializer=functools.partial(_worker_start, initializer))
+                                   initializer=functools.partial(_worker_start, initializer,
+                                                                 parent))
         _POOLS.add(pool)
         try:
             for f in [pool.submit(_ready) for _ in range(n)]:
