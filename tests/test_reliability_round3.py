@@ -613,3 +613,44 @@ def test_a_range_text_for_eigen_sweep_names_the_argument():
     with pytest.raises(ValueError, match=r"speeds: must be an array of speeds \[m/s\], got the "
                                          r"text '10:20:1'"):
         eigen_sweep(railstab.load("bogie6"), "10:20:1")
+
+
+# ------------------------------------------------------------------ more external tables
+
+def test_a_spline_that_rings_below_zero_names_the_column():
+    from railstab.geometry.external import build_external_table
+
+    y = np.arange(-0.01, 0.01 + 1e-12, 1e-3)
+    b = np.where(np.abs(y) < 0.0035, 3.0, 0.02)  # a jump of the curvature sum B
+    with pytest.raises(ValueError, match=r"t.csv: column 'B' \(left wheel\) is -[0-9.e-]+ at "
+                                         r"y = .* mm; it must be > 0; the cubic spline"):
+        build_external_table(y, {"r": 0.46 + 0.1 * y, "gamma": 0.1 + 0 * y,
+                                 "yc": 0.75 + 0 * y, "A": 1 + 0 * y, "B": b}, {}, dy=2.5e-5,
+                             where="t.csv")
+
+
+@needs_rsgeo
+def test_every_40th_row_of_rsgeo_resampled_is_read(tmp_path):
+    lines = RSGEO.read_text().splitlines()
+    rows = [ln for ln in lines if ln.split() and ln.split()[0][0] in "-0123456789"]
+    path = tmp_path / "r40.dat"
+    path.write_text("\n".join(rows[::40]) + "\n")
+
+    def speed(table, *extra):
+        m = railstab.load("dtu_cooperrider", [f"contact.table_file={table}", *extra])
+        return critical_speed(m, v_min=50.0, v_max=200.0).critical_speed_ms
+
+    # no longer "not finite at row 0": the spline of the 0.4 mm rows is within 2 % of the
+    # full table (0.01 mm rows)
+    assert speed(path, "contact.table_resample_step=2.5e-5") == \
+        pytest.approx(speed(RSGEO), rel=0.02)
+
+
+def test_the_api_refuses_an_irregularity_too_short_to_be_seen():
+    from railstab.analysis.nonlinear import Perturbation, simulate
+
+    pert = Perturbation(amplitude=0.001, irregularity_amplitude=0.005,
+                        irregularity_wavelength=1e-6)
+    with pytest.raises(ValueError, match=r"perturbation: an irregularity of wavelength 1e-06 m "
+                                         r"passes under a wheelset in 2e-08 s"):
+        simulate(railstab.load("bogie6"), 50.0, 1.0, pert)

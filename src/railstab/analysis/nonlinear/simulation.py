@@ -434,6 +434,12 @@ def simulate(model: VehicleModel, speed: float, duration: float = 10.0,
             f"perturbation: {pert.amplitude + pert.irregularity_amplitude:.6g} m exceeds the "
             f"contact table (|y| < {half_width:.6g} m)"
         )
+    passage = pert.irregularity_wavelength / v
+    if pert.irregularity_amplitude > 0.0 and passage < 10.0 * dt_out:
+        raise ValueError(
+            f"perturbation: an irregularity of wavelength {pert.irregularity_wavelength:.6g} m "
+            f"passes under a wheelset in {passage:.3g} s at {v:.6g} m/s, less than 10 samples "
+            f"of dt_out {dt_out:.3g} s: the run would step over it")
     if method == "rk4":
         if step is None:
             raise ValueError("step must be given for method 'rk4', got None")
