@@ -654,3 +654,36 @@ def test_the_api_refuses_an_irregularity_too_short_to_be_seen():
     with pytest.raises(ValueError, match=r"perturbation: an irregularity of wavelength 1e-06 m "
                                          r"passes under a wheelset in 2e-08 s"):
         simulate(railstab.load("bogie6"), 50.0, 1.0, pert)
+
+
+def test_a_railstab_table_with_no_rows_is_refused_without_a_warning(tmp_path):
+    import warnings
+
+    from railstab.geometry.external import read_table_csv
+    from railstab.geometry.tables import ContactTable
+
+    full = ContactTable.conical(0.15, 0.46).to_csv(tmp_path / "full.csv").read_text()
+    path = tmp_path / "empty.csv"
+    path.write_text("\n".join(full.splitlines()[:3]) + "\n")  # format, meta, header
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(ValueError, match="empty.csv: a header and no data rows"):
+            read_table_csv(path)
+
+
+def test_simpack_weights_that_would_matter_are_refused(mbench, tmp_path):
+    from railstab.geometry import load_profile
+
+    lines = mbench.read_text().replace("approx.smooth  = +0.000000000000000e+00",
+                                       "approx.smooth = 0.5").splitlines()
+    k = next(i for i, ln in enumerate(lines) if ln.strip().lower() == "point.begin")
+    n = 0
+    for i in range(k + 1, len(lines)):
+        parts = lines[i].split()
+        if len(parts) == 2 and parts[0][0] in "-+0123456789.":
+            lines[i] = f"{lines[i]} {1.0 + (n % 2)}"  # weights 1, 2, 1, 2, ...
+            n += 1
+    path = tmp_path / "w.prw"
+    path.write_text("\n".join(lines) + "\n")
+    with pytest.raises(ValueError, match=r"w.prw: point weights .* approx.smooth = 0.5"):
+        load_profile(str(path), "wheel")

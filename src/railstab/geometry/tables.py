@@ -399,8 +399,11 @@ class ContactTable:
         missing = [c for c in COLUMNS if c not in names]
         if missing:
             raise ValueError(f"{path}: missing column {missing[0]!r} in the header")
+        body = [ln for ln in lines[k + 1:] if ln.strip()]
+        if not body:  # (numpy would warn, then report a shape)
+            raise ValueError(f"{path}: a header and no data rows")
         try:
-            raw = np.loadtxt(lines[k + 1:], delimiter=",", dtype=np.float64, ndmin=2)
+            raw = np.loadtxt(body, delimiter=",", dtype=np.float64, ndmin=2)
         except ValueError as exc:
             raise ValueError(f"{path}: {exc}") from None
         if raw.shape[0] < 2 or raw.shape[1] != len(names):
