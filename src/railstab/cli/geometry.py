@@ -97,9 +97,15 @@ def _setup(wheel: str, rail: str, wheel_right: str | None, rail_right: str | Non
         raise ValueError(f"--gauge: {gauge} must exceed --flange-back {flange_back} (the "
                          "flanges must fit between the rails)")
     w = load_profile(wheel, "wheel")
-    r = load_profile(rail, "rail", rail_cant=cant)
+    try:
+        r = load_profile(rail, "rail", rail_cant=cant)
+        rr = load_profile(rail_right, "rail", rail_cant=cant) if rail_right else None
+    except ValueError as exc:
+        text = str(exc)
+        if text.startswith("rail_cant:"):
+            raise ValueError("--rail-cant:" + text[len("rail_cant:"):]) from None
+        raise
     wr = load_profile(wheel_right, "wheel") if wheel_right else None
-    rr = load_profile(rail_right, "rail", rail_cant=cant) if rail_right else None
     try:
         return TrackSetup(w, r, wheel_right=wr, rail_right=rr, **values)
     except ValueError as exc:
@@ -260,8 +266,14 @@ def contact_table(
                    rail_cant, radius, radius_right)
     with bar("contact table") as progress:
         progress.add_task("table", total=None)
-        table = make_contact_table(setup, y_max=half, dy=dy, smoothing=width, roll=not no_roll,
-                                   **model)
+        try:
+            table = make_contact_table(setup, y_max=half, dy=dy, smoothing=width,
+                                       roll=not no_roll, **model)
+        except ValueError as exc:
+            text = str(exc)
+            if text.startswith("smoothing width:"):
+                raise ValueError("--smoothing:" + text[len("smoothing width:"):]) from None
+            raise
     table.to_csv(output)
     typer.echo(f"contact table ({table.meta['contact_model']}): {table.n} rows, y = "
                f"{table.y_min * 1e3:+.2f} … {table.y_max * 1e3:+.2f} mm, step "

@@ -98,7 +98,7 @@ COL_YC2_LEFT, COL_YC2_RIGHT = 26, 27
 COL_A2_LEFT, COL_B2_LEFT, COL_A2_RIGHT, COL_B2_RIGHT = 28, 29, 30, 31
 assert COLUMNS.index("b2_right") == COL_B2_RIGHT == N_COLUMNS - 1
 
-_FORMAT_LINE = "# railstab contact table, format 1"
+FORMAT_LINE = "# railstab contact table, format 1"
 
 #: optional per-row data an external contact table may carry beside the geometry
 #: (:attr:`ContactTable.extra`): the table's own normal load of each wheel [N], the semi-axes
@@ -324,12 +324,22 @@ class ContactTable:
         over ``width`` (rounded to an odd number of rows; the window shrinks at the ends). This
         spreads the jumps of the rigid contact over ``width``, as an elastic contact patch does
         across a two-point contact, and keeps the table's values within the range of the raw
-        ones. ``width = 0`` returns the table unchanged.
+        ones. ``width = 0`` returns the table unchanged; a width that would do nothing (less
+        than the step) or flatten the table (wider than its half-width, where the window at
+        y = 0 averages both flanges away: Δr → 0) is refused.
         """
         width = _checks.non_negative("smoothing width", width)
-        half = int(round(0.5 * width / self.dy))
-        if half == 0:
+        if width == 0.0:
             return self
+        if width < self.dy:
+            raise ValueError(f"smoothing width: {width * 1e3:.6g} mm is less than the table's "
+                             f"step {self.dy * 1e3:.6g} mm: it would change nothing")
+        if width > self.y_max:
+            raise ValueError(f"smoothing width: {width * 1e3:.6g} mm is wider than the table's "
+                             f"half-width {self.y_max * 1e3:.6g} mm: the running mean would "
+                             "flatten the table (Δr → 0); an elastic patch spreads a jump over a "
+                             "few mm")
+        half = int(round(0.5 * width / self.dy))
         data = self.data.copy()
         cs = np.vstack([np.zeros(N_COLUMNS), np.cumsum(self.data, axis=0)])
         idx = np.arange(self.n)
@@ -358,7 +368,7 @@ class ContactTable:
         header = ",".join(f"{name} [{UNITS[name]}]" for name in COLUMNS)
         meta = json.dumps(self.meta, sort_keys=True, default=_json_default)
         with atomic_open(path, "w") as fh:  # a failed write leaves an old file as it was
-            fh.write(f"{_FORMAT_LINE}\n# meta = {meta}\n{header}\n")
+            fh.write(f"{FORMAT_LINE}\n# meta = {meta}\n{header}\n")
             np.savetxt(fh, self.data, delimiter=",", fmt="%.17g")
         return path
 
@@ -389,8 +399,11 @@ class ContactTable:
         missing = [c for c in COLUMNS if c not in names]
         if missing:
             raise ValueError(f"{path}: missing column {missing[0]!r} in the header")
+        body = [ln for ln in lines[k + 1:] if ln.strip()]
+        if not body:  # (numpy would warn, then report a shape)
+            raise ValueError(f"{path}: a header and no data rows")
         try:
-            raw = np.loadtxt(lines[k + 1:], delimiter=",", dtype=np.float64, ndmin=2)
+            raw = np.loadtxt(body, delimiter=",", dtype=np.float64, ndmin=2)
         except ValueError as exc:
             raise ValueError(f"{path}: {exc}") from None
         if raw.shape[0] < 2 or raw.shape[1] != len(names):

@@ -27,12 +27,20 @@ from .wheel_rail import WheelRailContact, make_contact
 
 def conical_table(params: dict[str, Any]) -> ContactTable:
     """Analytic table of a conical wheelset on knife-edge rails (rail-head radius for Hertz)."""
-    return ContactTable.conical(
-        params["conicity"], params["rolling_radius"],
-        contact_half_distance=params["contact_half_distance"],
-        y_max=params["table_half_width"], dy=params["table_step"],
-        rail_radius=params["rail_head_radius"],
-    )
+    try:
+        return ContactTable.conical(
+            params["conicity"], params["rolling_radius"],
+            contact_half_distance=params["contact_half_distance"],
+            y_max=params["table_half_width"], dy=params["table_step"],
+            rail_radius=params["rail_head_radius"],
+        )
+    except ValueError as exc:
+        if "conicity * y_max" not in str(exc):
+            raise
+        raise ValueError(f"contact.conicity: {params['conicity']:.6g} over the table's "
+                         f"±{params['table_half_width'] * 1e3:.4g} mm (contact.table_half_width)"
+                         f" changes the radius by more than half of contact.rolling_radius "
+                         f"{params['rolling_radius']:.6g} m ({exc})") from None
 
 
 #: static wheel load of the elastic contact patch when the vehicle file gives none [N]
@@ -96,7 +104,10 @@ def external_table(params: dict[str, Any]) -> ContactTable:
         table = _external_table(str(path.resolve()), params["table_format"],
                                 params.get("table_resample_step"), path.stat().st_mtime)
     except ValueError as exc:
-        raise ValueError(f"contact.table_file: {exc}") from None
+        text = str(exc)
+        raise ValueError(f"contact.{text}" if text.startswith("table_resample_step:")
+                         else f"contact.table_file: {text}") from None
+    _check_table_step(params, table, path)
     meta = dict(table.meta)
     if not params.get("table_normal_load", True):
         # N = Q / cos γ; the table's normal loads stay as the loads its semi-axes belong to
@@ -106,6 +117,24 @@ def external_table(params: dict[str, Any]) -> ContactTable:
     return dataclasses.replace(table, meta=meta)
 
 
+def _check_table_step(params: dict[str, Any], table: ContactTable, path: Any) -> None:
+    """Refuse a table whose rows are farther apart than the linearisation's half-width: the
+    Taylor face's central difference would be a chord across rows, and the linear critical
+    speed would move with the table's step (RSGEO cut to a 1 mm step: 162 km/h against 301.8
+    at 0.1 mm or finer). A resampling step given explicitly is the user's choice."""
+    if params.get("table_resample_step") or params.get("linearisation") != "derivative":
+        return
+    step = float(table.meta.get("dy_file", table.dy))
+    half = float(params["derivative_half_width"])
+    if step > half * (1.0 + 1e-9):
+        raise ValueError(
+            f"contact.table_file: {path}: its rows are {step * 1e3:.4g} mm apart, more than "
+            f"the ±{half * 1e3:.4g} mm of the linearisation (contact.derivative_half_width): "
+            "the linear critical speed would depend on the table's step; give a finer table, "
+            f"or set contact.table_resample_step (e.g. {half / 4:.3g}, a cubic-spline "
+            "resampling) or contact.derivative_half_width (>= the step)")
+
+
 def contact_table_for(params: dict[str, Any]) -> ContactTable:
     """The contact table that the ``contact`` section of a vehicle file describes."""
     if params["profile"] == "conical":
@@ -113,13 +142,21 @@ def contact_table_for(params: dict[str, Any]) -> ContactTable:
     if params["profile"] == "table":
         return external_table(params)
     load = params.get("elastic_wheel_load") or DEFAULT_ELASTIC_WHEEL_LOAD
-    return _real_table(params["wheel"], params["rail"], params["gauge"], params["inclination"],
-                       params["flange_back_spacing"], params["rolling_radius"],
-                       params["table_half_width"], params["table_step"],
-                       params["table_smoothing"], params.get("contact_model", "rigid"),
-                       float(load), params.get("penetration_ratio", 0.55),
-                       params["young_modulus"], params["poisson_ratio"],
-                       params.get("wheel_worn"), float(params.get("wear", 0.0)))
+    try:
+        return _real_table(params["wheel"], params["rail"], params["gauge"],
+                           params["inclination"], params["flange_back_spacing"],
+                           params["rolling_radius"], params["table_half_width"],
+                           params["table_step"], params["table_smoothing"],
+                           params.get("contact_model", "rigid"), float(load),
+                           params.get("penetration_ratio", 0.55), params["young_modulus"],
+                           params["poisson_ratio"], params.get("wheel_worn"),
+                           float(params.get("wear", 0.0)))
+    except ValueError as exc:
+        text = str(exc)
+        if text.startswith("smoothing width:"):
+            raise ValueError("contact.table_smoothing:" + text[len("smoothing width:"):]) \
+                from None
+        raise
 
 
 def contact_element(params: dict[str, Any],

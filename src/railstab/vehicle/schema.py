@@ -76,6 +76,10 @@ def _construct_int(loader: yaml.SafeLoader, node: yaml.ScalarNode) -> YamlInt:
     body = text.replace("_", "")
     sign = -1 if body.startswith("-") else 1
     body = body.lstrip("+-")
+    if len(body) > MAX_INT_DIGITS:
+        raise YamlValueError(f"line {node.start_mark.line + 1}: an integer of {len(body):,} "
+                             f"digits ({excerpt(text, 30)}); more than {MAX_INT_DIGITS} is no "
+                             "physical value")
     if body.startswith("0x"):
         value = int(body[2:], 16)
     elif body.startswith("0o"):
@@ -101,6 +105,37 @@ def _construct_float(loader: yaml.SafeLoader, node: yaml.ScalarNode) -> YamlFloa
     return out
 
 
+class YamlValueError(ValueError):
+    """A value of a YAML document that cannot be read (:func:`load_yaml` adds the source)."""
+
+
+class DuplicateKeyError(YamlValueError):
+    """A mapping of a YAML document names a key twice."""
+
+
+#: digits of the longest integer a vehicle file may write (Python refuses 4,300 with a message
+#: about sys.set_int_max_str_digits; no SI value needs more than a few dozen)
+MAX_INT_DIGITS = 100
+
+
+def _construct_mapping(loader: yaml.SafeLoader, node: yaml.MappingNode, deep: bool = False):
+    """SafeLoader's mapping, refusing a key given twice: the last one would win silently (a
+    frame ``mass: 2500.0`` followed by ``mass: 25.0``). Keys brought in by a merge (``<<``)
+    may be overridden, as YAML defines."""
+    seen: dict[Any, int] = {}
+    for key_node, _ in node.value:
+        if key_node.tag == "tag:yaml.org,2002:merge" or not isinstance(key_node, yaml.ScalarNode):
+            continue
+        key = key_node.value
+        line = key_node.start_mark.line + 1
+        if key in seen:
+            raise DuplicateKeyError(f"line {line}: duplicate key {excerpt(key, 40)} (first at "
+                                    f"line {seen[key]}); the last one would win silently")
+        seen[key] = line
+    return yaml.SafeLoader.construct_mapping(loader, node, deep=deep)
+
+
+YamlLoader.construct_mapping = _construct_mapping  # type: ignore[method-assign]
 YamlLoader.add_constructor("tag:yaml.org,2002:int", _construct_int)
 YamlLoader.add_constructor("tag:yaml.org,2002:float", _construct_float)
 
@@ -203,6 +238,8 @@ def load_yaml(text: str, where: str = "YAML"):
             return loader.construct_document(node)
         except RecursionError:
             raise ValueError(f"{where}: nested too deeply") from None
+        except YamlValueError as exc:
+            raise ValueError(f"{where}: {exc}") from None
     finally:
         loader.dispose()
 
@@ -285,6 +322,11 @@ def validate(data: Any, spec: dict[str, Field], path: str = "") -> dict[str, Any
     out: dict[str, Any] = {}
     for key, fld in spec.items():
         sub = _join(path, key)
+        if key in data and data[key] is None and (fld.required or fld.default is not None
+                                                   or fld.kind == "mapping"):
+            raise _fail(sub, "empty value (YAML null) would put back the default"
+                        + (f" {excerpt(fld.default)}" if fld.default is not None else "")
+                        + "; give a value, or remove the key")
         if key not in data or data[key] is None:
             if fld.required:
                 raise _fail(sub, "missing required key")
@@ -378,6 +420,10 @@ def apply_override(data: dict[str, Any], assignment: str) -> dict[str, Any]:
         value = load_yaml(text, f"--set {key}")
     except yaml.YAMLError:
         raise ValueError(f"--set {key}: cannot read value {excerpt(text)}") from None
+    if value is None:
+        shown = "an empty value" if not text.strip() else f"{excerpt(text.strip())} (YAML null)"
+        raise ValueError(f"--set {key}: {shown} would put back the default instead of setting "
+                         "a value (an unset shell variable?); give a value")
     out = copy.deepcopy(data)
     parts = key.split(".")
     node: Any = out

@@ -22,6 +22,7 @@ from scipy.optimize import brentq, linear_sum_assignment
 
 from ... import limits
 from ..._checks import increasing_positive, positive
+from ...vehicle.load import as_model
 from ...vehicle.model import VehicleModel
 from ..results import CriticalSpeedResult
 from .modes import KMH, eigen, modes_of, state_matrix
@@ -87,6 +88,11 @@ def eigen_sweep(model: VehicleModel, speeds: np.ndarray,
     At most :data:`railstab.limits.MAX_EIGEN_SPEEDS` speeds; ``progress(done, total)`` is called
     after every speed.
     """
+    model = as_model(model)
+    if isinstance(speeds, (str, bytes)):
+        raise ValueError(f"speeds: must be an array of speeds [m/s], got the text {speeds!r}"[:200]
+                         + " (a START:STOP:STEP text is for the command line; here use "
+                           "numpy.arange or numpy.linspace)")
     limits.check_count("speeds", np.size(speeds), limits.MAX_EIGEN_SPEEDS, "speeds",
                        " of one eigenvalue sweep; use a coarser step")
     speeds = increasing_positive("speeds", speeds)
@@ -127,6 +133,19 @@ def eigen_sweep(model: VehicleModel, speeds: np.ndarray,
                       energy[:, keep][:, order])
 
 
+def _resolved(model: VehicleModel, v: float, alpha: float) -> None:
+    """Refuse a verdict of instability that the state matrix cannot resolve: a largest real
+    part within the round-off of the eigen-solution (n ε ‖A‖) has no sign, and reporting it
+    gave "already unstable" with a damped mode."""
+    a = state_matrix(model, v)
+    noise = 1e3 * a.shape[0] * np.finfo(float).eps * float(np.linalg.norm(a, 1))
+    if not np.isfinite(noise) or abs(alpha) <= noise:
+        raise ValueError(f"model: the eigenvalues at {v:g} m/s are not resolved (largest real "
+                         f"part {alpha:.3g} 1/s within the round-off {noise:.3g} 1/s of a state "
+                         "matrix whose entries span too many decades): a mass, inertia, "
+                         "stiffness or load far out of scale?")
+
+
 @dataclass(frozen=True, kw_only=True)
 class CriticalSpeed(CriticalSpeedResult):
     """The linear critical speed (a :class:`~railstab.analysis.results.CriticalSpeedResult`)
@@ -159,12 +178,16 @@ def critical_speed(model: VehicleModel, v_min: float = V_MIN, v_max: float = V_M
         ``critical_speed_ms`` None when the model is stable up to ``v_max`` (converged) or
         already unstable at ``v_min`` (not converged); ``mode`` the mode that becomes unstable.
     """
+    model = as_model(model)
     v_lo = positive("v_min", v_min)
     v_hi = positive("v_max", v_max)
     if v_hi <= v_lo:
         raise ValueError(f"v_max must exceed v_min, got {v_hi!r} <= {v_lo!r}")
     positive("step", step)
     positive("tol", tol)
+    limits.check_count("v_max", (v_hi - v_lo) / step + 1.0, limits.MAX_EIGEN_SPEEDS,
+                       f"speeds (a scan of {v_lo:g} to {v_hi:.6g} m/s by {step:g} m/s)",
+                       "; lower v_max or raise step")
     settings = {"v_min_ms": v_lo, "v_max_ms": v_hi, "scan_step_ms": step, "rel_tol": tol,
                 "geometry_linearisation": model.contact.linearisation,
                 "creep_law": model.contact.law}
@@ -177,6 +200,7 @@ def critical_speed(model: VehicleModel, v_min: float = V_MIN, v_max: float = V_M
     grid = np.unique(np.append(np.arange(v_lo, v_hi, step), v_hi))
     prev_v, prev_a = grid[0], alpha(grid[0])
     if prev_a >= 0.0:
+        _resolved(model, v_lo, prev_a)
         return CriticalSpeed(critical_speed_ms=None, mode=eigen(model, v_lo).least_damped(),
                              converged=False, message=f"already unstable at v_min = {v_lo:g} m/s",
                              settings=settings)
