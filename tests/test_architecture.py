@@ -20,8 +20,9 @@ package below it; packages on the same line are siblings and do not import each 
 
 ``io`` sits above ``studies`` because only the CLI parses units; vehicle files are read in the
 vehicle layer (``railstab.vehicle.load``), since the methods and the studies take any model
-argument, a file path included. The root ``railstab/__init__.py`` is a facade above every layer;
-from below, only ``__version__`` may be taken from it.
+argument, a file path included. The root ``railstab/__init__.py`` is a facade above every layer
+(and so is ``railstab/__main__.py``, ``python -m railstab``); from below, only ``__version__``
+may be taken from it.
 
 Private names: a name with a leading underscore is used only in the module that defines it.
 No module of ``src``, ``tests`` or ``bench`` imports one from another module or reaches one as
@@ -103,7 +104,7 @@ def imports(source: str, module: str, is_package: bool):
 
 def layer_of(module: str) -> str | None:
     parts = module.split(".")
-    return parts[1] if len(parts) > 1 else None
+    return parts[1] if len(parts) > 1 and parts[1] != "__main__" else None
 
 
 def layer_violations(source: str, module: str, is_package: bool) -> list[str]:
@@ -183,7 +184,7 @@ def test_imports_point_down_the_layers():
 def test_every_package_is_in_a_layer():
     packages = {p.stem for p in PACKAGE.iterdir()
                 if (p.is_dir() and (p / "__init__.py").is_file())
-                or (p.suffix == ".py" and p.name != "__init__.py")}
+                or (p.suffix == ".py" and p.name not in ("__init__.py", "__main__.py"))}
     assert packages == set(RANK)
 
 

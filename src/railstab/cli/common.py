@@ -9,10 +9,11 @@ import typer
 
 from ..io.units import parse_length, parse_lengths
 from ..records import to_json
+from ..vehicle.builtin import builtin_names
 
-ModelArg = Annotated[str, typer.Argument(help="Built-in model (wheelset, wickens, bogie6, "
-                                              "alonso_gimenez, coach, coach_yd) or a YAML "
-                                              "vehicle file.")]
+#: the MODEL argument's help, which names every built-in of the registry
+MODEL_HELP = f"Built-in model ({', '.join(builtin_names())}) or a YAML vehicle file."
+ModelArg = Annotated[str, typer.Argument(help=MODEL_HELP)]
 SetOpt = Annotated[list[str] | None, typer.Option(
     "--set", help="Override a parameter: KEY=VALUE (dotted path, SI units). Repeatable. A "
                   "whole section (contact, springs ...) cannot be replaced: set its keys.")]

@@ -2,8 +2,10 @@
 -> models: the one path from a MODEL argument to a :class:`~railstab.vehicle.model.VehicleModel`.
 
 A MODEL argument is a built-in name (``wheelset``, ``wickens``, ``bogie6``, ``alonso_gimenez``,
-``coach``, ``coach_yd``), the path of a YAML vehicle file (see ``docs/vehicle.md`` for the schema;
-``railstab show MODEL --yaml`` writes any model as an editable file) or a parameter dict.
+``coach``, ``coach_yd``, ``dtu_cooperrider``: the registry ``BUILTIN`` of
+:mod:`railstab.vehicle.builtin`), the path of a YAML vehicle file (see ``docs/vehicle.md`` for
+the schema; ``railstab show MODEL --yaml`` writes any model as an editable file) or a parameter
+dict.
 ``--set KEY=VALUE`` overrides apply to the parameters before validation, so a typo in KEY is an
 error; KEY takes the patterns and component names of the studies' keys
 (:mod:`railstab.vehicle.keys`: ``springs.primary_*.stiffness.x=20e6`` sets Kx of every primary

@@ -1,0 +1,60 @@
+"""The command line as a user starts it: ``python -m railstab`` and the MODEL help (every
+built-in of the registry named).
+
+Every test runs the CLI in a fresh interpreter (``sys.executable -m railstab``), as a user
+would; ``COLUMNS`` is set wide so that rich does not wrap the help text.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from railstab.vehicle import load as load_module
+from railstab.vehicle.builtin import BUILTIN, builtin_names
+
+REPO = Path(__file__).resolve().parents[1]
+def _env() -> dict[str, str]:
+    return {**os.environ, "COLUMNS": "400", "MPLBACKEND": "Agg",
+            "PYTHONPATH": os.pathsep.join([str(REPO / "src"), os.environ.get("PYTHONPATH", "")])}
+
+
+def _railstab(*args: str, cwd: Path, timeout: float = 600) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "railstab", *args], cwd=cwd, env=_env(),
+                          capture_output=True, text=True, timeout=timeout)
+
+
+def _names(text: str) -> set[str]:
+    """The built-in names that ``text`` names as whole words (``coach`` is not in
+    ``coach_yd``)."""
+    return {n for n in BUILTIN if re.search(rf"(?<![\w-]){re.escape(n)}(?![\w-])", text)}
+
+
+def test_python_m_railstab_is_the_cli(tmp_path):
+    done = _railstab("--help", cwd=tmp_path, timeout=120)
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert "Usage: railstab" in done.stdout
+    assert "sweep" in done.stdout and "critical" in done.stdout
+
+
+def test_the_registry_has_the_known_builtins():
+    # the names the help must list come from the registry itself
+    assert builtin_names() == list(BUILTIN)
+    assert {"bogie6", "coach", "coach_yd", "dtu_cooperrider"} <= set(BUILTIN)
+
+
+@pytest.mark.parametrize("command", ["show", "sweep"])
+def test_model_help_names_every_builtin(command, tmp_path):
+    done = _railstab(command, "--help", cwd=tmp_path, timeout=120)
+    assert done.returncode == 0, done.stderr[-2000:]
+    model_line = next(line for line in done.stdout.splitlines() if "Built-in model" in line)
+    assert _names(model_line) == set(BUILTIN), model_line
+
+
+def test_load_docstring_names_every_builtin():
+    assert _names(load_module.__doc__ or "") == set(BUILTIN)
