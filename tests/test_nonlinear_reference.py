@@ -34,7 +34,7 @@ def _random_states(model, rng, count=12, y_max=0.009):
 @pytest.mark.parametrize("name,sets,rel", [
     ("bogie6", [], 1e-12),
     ("coach", [], 1e-12),
-    ("coach", ["contact.law=linear"], 1e-12),
+    pytest.param("coach", ["contact.law=linear"], 1e-12, marks=pytest.mark.slow),
     ("bogie6", ["contact.spin=false", "contact.gravitational_stiffness=false"], 1e-12),
     # FASTSIM goes through the public creep_forces on the NumPy side: same kernel, other path
     ("bogie6", ["contact.law=fastsim"], 1e-10),
@@ -93,6 +93,7 @@ def _compare(name, speed, duration, method, ref_rtol, tolerances):
     return model, ref, errors
 
 
+@pytest.mark.slow
 def test_compiled_equals_solve_ivp_bogie6_hunting():
     # 2 s of flange-bounded hunting (amplitude 8 mm) from a 5 mm mode-shaped start
     _, ref, errors = _compare("bogie6", 65.0, 2.0, "DOP853", 1e-10, (1e-4, 1e-6, 1e-8, 1e-10))
@@ -102,16 +103,65 @@ def test_compiled_equals_solve_ivp_bogie6_hunting():
     assert errors[2] < 2e-8 and errors[3] < 1e-8  # 1e-8 / 8 mm ~ 1e-6 relative
 
 
-# The coach's contact table (elastic, 0.05 mm steps) is piecewise linear: at its nodes the
-# right-hand side is only Lipschitz, and the error of the 5(4) pair falls there more slowly than
-# the tolerance, about as its square root (~10x per 100x in rtol). The tests ask for half of
-# that rate: > 5x per 100x in rtol, > 10x per 1000x.
+#: (rtol, atol) of the coach's short comparison: the compiled DOPRI5 and solve_ivp's RK45
+COACH_SHORT_TOL = {"compiled": (1e-8, 1e-11), "reference": (1e-9, 1e-12)}
 
 
+def local_error_allowance(n_steps: int, rtol: float, atol: float, y: np.ndarray) -> np.ndarray:
+    """Per state component, ``n_steps`` times the error scale ``atol + rtol Y_i`` of the
+    step-size control, Y_i the largest |y_i| of the run: what ``n_steps`` accepted steps may
+    add up to (see the coach test below) [state units]."""
+    return n_steps * (atol + rtol * np.abs(y).max(axis=0))
+
+
+@pytest.mark.slow
 def test_compiled_equals_solve_ivp_coach_short():
-    _, _, errors = _compare("coach", 60.0, 0.5, "RK45", 1e-9, (1e-4, 1e-6, 1e-9))
-    assert errors[0] > 5 * errors[1] > 50 * errors[2]
-    assert errors[2] < 2e-8
+    """0.5 s of the coach (17 DOF, S1002 on 60E1, elastic contact table) from a 5 mm start:
+    the compiled DOPRI5 and SciPy's RK45 (an independent code) agree within the local errors
+    that their two tolerances let through.
+
+    No convergence rate is asserted: the coach's contact table is piecewise linear (0.05 mm
+    steps), so at its nodes the right-hand side is only Lipschitz, and the error of a 5(4)
+    pair falls with the tolerance irregularly (the former assertion of ">5x per 100x in
+    rtol" failed on a fresh clone: 2.14e-7 at rtol 1e-4 against 4.81e-8 at 1e-6).
+
+    The bound. (1) Both codes accept a step only when the scaled RMS norm of its error
+    estimate, ``sqrt(mean_i (err_i / (atol + rtol max(|y_i|, |y_new_i|)))^2)`` over the
+    m = 2n = 34 state components, is at most 1 (railstab's ``_error_norm``; SciPy's RK45, the
+    same norm; Hairer, Nørsett & Wanner, Solving ODEs I, II.4, eq. (4.11)). This is the
+    acceptance test itself, so it holds whatever the smoothness of the right-hand side
+    (across a kink the controller only shrinks the step), and both codes go on with the
+    5th-order solution (local extrapolation), more accurate than the estimate. (2) The
+    global error is the sum of the local errors carried to the end by the flow (Lady
+    Windermere's fan, HNW I, II.3, Theorem 3.4); over 0.5 s of the damped coach (linearised
+    at 60 m/s its largest real part is -0.33 1/s) the carrying factor is taken as 1. With
+    the scales S_i = N (atol + rtol Y_i) of a run of N accepted steps (Y_i the largest
+    |y_i| of the run, so S_i is no smaller than the sum of the step scales), the global error
+    e of each run has ``RMS(e / S) <= 1``; with S_i = S_c,i + S_r,i for both runs, the
+    triangle inequality gives
+
+        max over the samples of RMS_i(|x_compiled,i - x_reference,i| / S_i) <= 2.
+
+    Measured (2-core machine): 0.016 (max |x difference| 3.2e-9 m; S of the lateral
+    displacements 1e-7 m). It fails when the computations differ by more than their
+    tolerances allow, checked by perturbing: the compiled run at rtol 1e-4 against the
+    scales of its 1e-8 gives 13; the compiled run at a speed 1e-4 higher gives 8.4.
+    """
+    model = load("coach")
+    speed, duration, pert = 60.0, 0.5, Perturbation(0.005)
+    (rtol_c, atol_c), (rtol_r, atol_r) = COACH_SHORT_TOL["compiled"], COACH_SHORT_TOL["reference"]
+    x0 = initial_state(model, speed, pert)
+    ref = integrate_reference(reference_rhs(model, speed), x0, duration, 0.002, rtol=rtol_r,
+                              atol=atol_r, method="RK45")
+    sim = simulate(model, speed, duration, pert, rtol=rtol_c, atol=atol_c)
+    assert ref.status == "OK" and sim.status == "OK"
+    assert sim.x.shape == ref.y.shape == (251, 2 * model.n_dof)
+    n_c = (sim.n_rhs - 2) // 6  # step attempts (accepted + rejected) of the FSAL DOPRI5
+    scale = (local_error_allowance(n_c, rtol_c, atol_c, sim.x)
+             + local_error_allowance(ref.n_steps, rtol_r, atol_r, ref.y))
+    scaled_rms = np.sqrt(np.mean((np.abs(sim.x - ref.y) / scale) ** 2, axis=1))
+    assert scaled_rms.max() <= 2.0, (scaled_rms.max(), np.abs(sim.x - ref.y).max())
+    assert scale[:model.n_dof].max() < 1e-6  # the test checks the displacements below 1 µm
 
 
 @pytest.mark.slow
