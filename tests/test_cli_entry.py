@@ -1,5 +1,6 @@
-"""The command line as a user starts it: ``python -m railstab`` and the MODEL help (every
-built-in of the registry named).
+"""The command line as a user starts it: ``python -m railstab``, the MODEL help (every built-in
+of the registry named), and a study on a local pool that exits cleanly (no resource-tracker
+warning on stderr).
 
 Every test runs the CLI in a fresh interpreter (``sys.executable -m railstab``), as a user
 would; ``COLUMNS`` is set wide so that rich does not wrap the help text.
@@ -11,6 +12,7 @@ import os
 import re
 import subprocess
 import sys
+import textwrap
 from pathlib import Path
 
 import pytest
@@ -19,6 +21,11 @@ from railstab.vehicle import load as load_module
 from railstab.vehicle.builtin import BUILTIN, builtin_names
 
 REPO = Path(__file__).resolve().parents[1]
+#: a two-point linear sweep of bogie6 (seconds): what the studies run on a local pool
+SWEEP = ["sweep", "bogie6", "--param", "springs.primary_*.stiffness.x=5e6:40e6:2",
+         "--method", "linear", "--workers", "2"]
+
+
 def _env() -> dict[str, str]:
     return {**os.environ, "COLUMNS": "400", "MPLBACKEND": "Agg",
             "PYTHONPATH": os.pathsep.join([str(REPO / "src"), os.environ.get("PYTHONPATH", "")])}
@@ -58,3 +65,33 @@ def test_model_help_names_every_builtin(command, tmp_path):
 
 def test_load_docstring_names_every_builtin():
     assert _names(load_module.__doc__ or "") == set(BUILTIN)
+
+
+def test_a_sweep_on_a_local_pool_leaks_no_semaphore(tmp_path):
+    done = _railstab(*SWEEP, "-o", str(tmp_path / "s.csv"), cwd=tmp_path)
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert (tmp_path / "s.csv").is_file()
+    assert "leaked semaphore" not in done.stderr, done.stderr[-2000:]
+    assert "resource_tracker" not in done.stderr, done.stderr[-2000:]
+
+
+def test_a_sweep_on_a_forkserver_pool_leaks_no_semaphore(tmp_path):
+    # with another thread running, the pool is started by a forkserver (forking a process
+    # with threads is unsafe), and only then does multiprocessing's resource tracker, which
+    # prints the "leaked semaphore" warning, take part
+    script = tmp_path / "drive.py"
+    script.write_text(textwrap.dedent(f"""
+        import sys, threading
+        if __name__ == "__main__":
+            stop = threading.Event()
+            threading.Thread(target=stop.wait, daemon=True).start()
+            from railstab.cli import run
+            code = run({[*SWEEP, "-o", str(tmp_path / "s.csv")]!r})
+            stop.set()
+            sys.exit(code)
+    """))
+    done = subprocess.run([sys.executable, str(script)], cwd=tmp_path, env=_env(),
+                          capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert "leaked semaphore" not in done.stderr, done.stderr[-2000:]
+    assert "resource_tracker" not in done.stderr, done.stderr[-2000:]
