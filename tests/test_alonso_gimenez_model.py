@@ -72,6 +72,7 @@ def _rel(a: np.ndarray, ref: np.ndarray) -> float:
     return float(np.abs(a - ref).max() / np.abs(ref).max())
 
 
+@pytest.mark.slow
 def test_both_switches_off_give_exactly_wickens_creep_terms():
     K, C = _taylor(_model("linear"))
     Kw, Cw = _wickens_terms()
@@ -191,6 +192,7 @@ def test_figure_2_curves_are_kalker_and_saturate_at_mu_n():
         assert np.all(she <= mu_n * (1 + 1e-12))
 
 
+@pytest.mark.slow
 def test_figure_6_iteration_converges_from_the_taylor_start():
     from railstab.analysis.paper_tables import convergence_point
 
@@ -218,6 +220,7 @@ def test_figures_are_figures():
     assert isinstance(plot_iteration(list(convergence_point().history)), Figure)
 
 
+@pytest.mark.slow
 def test_compare_alonso_gimenez_prints_the_papers_columns(cli):
     # one clearance (4 mm), no refinement: the paper's Table 1 and 2 values beside railstab's
     import json
@@ -232,6 +235,7 @@ def test_compare_alonso_gimenez_prints_the_papers_columns(cli):
     assert abs(row["quasilinear_error_pct"]) < 1.0
 
 
+@pytest.mark.slow
 def test_paper_command_writes_the_table_and_the_figures(cli, tmp_path):
     import csv
 

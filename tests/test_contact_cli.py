@@ -82,6 +82,7 @@ def test_creep_curve_writes_png_and_csv(cli, tmp_path):
     assert float(rows[0]["she Fy [N]"]) > 0.0 > float(rows[-1]["she Fy [N]"])  # −F opposes η
 
 
+@pytest.mark.slow
 def test_demo_writes_contact_outputs(cli, tmp_path):
     code, out, err = cli("demo", "--output-dir", str(tmp_path))
     assert code == 0, err

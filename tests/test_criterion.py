@@ -83,6 +83,7 @@ def wheelset():
     return load("wheelset")
 
 
+@pytest.mark.slow
 def test_simulate_and_the_searches_use_and_record_one_criterion(wheelset):
     default = HuntingCriterion().to_dict()
     assert RunOptions().criterion == HuntingCriterion()

@@ -94,6 +94,7 @@ def test_damper_law_taylor_is_its_slope():
     assert face.input_matrix[0, 0] == pytest.approx(5e6 / slope, rel=1e-9)
 
 
+@pytest.mark.slow
 def test_augmented_state_matrix_equals_complex_stiffness_at_the_hopf_point():
     # at the Hopf point of coach_yd the Maxwell elements, replaced by their complex stiffness
     # at the hunting frequency, leave a mode of zero damping (two builds of one physics)

@@ -81,6 +81,7 @@ def test_loop_energy_balance():
     assert loop.equivalent_dissipated_energy == pytest.approx(loop.dissipated_energy, rel=1e-6)
 
 
+@pytest.mark.slow
 def test_linear_dashpot_is_the_linear_damper_in_all_three_methods():
     base, dash = railstab.load("bogie6"), _dashpot_bogie()
     np.testing.assert_allclose(dash.linear_matrices(40.0)[1], base.linear_matrices(40.0)[1],

@@ -206,6 +206,7 @@ def test_harmonic_cycle_and_samples():
 
 
 @pytest.mark.parametrize("irregularity", [0.0, 0.004])
+@pytest.mark.slow
 def test_compiled_rhs_equals_numpy_rhs(model, irregularity):
     f = reference_rhs(model, SPEED, irregularity, 15.0)
     p = rhs_parameters(model, SPEED, irregularity, 15.0)

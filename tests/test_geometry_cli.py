@@ -41,6 +41,7 @@ def test_conicity_table_text_and_harmonic(cli):
     assert [float(r[1]) for r in rows] == pytest.approx([0.1, 0.1], abs=1e-4)
 
 
+@pytest.mark.slow
 def test_contact_table_csv_and_plot(cli, tmp_path):
     csv_path, png = tmp_path / "t.csv", tmp_path / "t.png"
     code, out, err = cli("contact-table", "S1002", "UIC60", "-o", str(csv_path),

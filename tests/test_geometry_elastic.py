@@ -277,6 +277,7 @@ def test_bad_input_names_the_field(s1002_setup):
 
 
 # ---------------------------------------------------------------------- 1:20 and the worn wheel
+@pytest.mark.slow
 def test_s1002_on_60e1_1_20_matches_the_en15302_rail_file():
     """60E1 at 1:20 from the analytic head and from EN 15302's rail A file (60E1 canted 1:20):
     S1002 runs on the field side of the crown with a very small conicity on both."""

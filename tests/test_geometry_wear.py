@@ -89,6 +89,7 @@ def test_intermediate_states_scale_the_offsets(worn):
 
 @pytest.mark.parametrize("inclination", [math.atan(1 / 40), INCLINATION_1_20])
 @pytest.mark.parametrize("w", [1 / 3, 2 / 3])
+@pytest.mark.slow
 def test_intermediate_states_build_tables(worn, w, inclination):
     """Both contact models build the ±12 mm table of the wear states on 60E1 at 1:40 and
     1:20 (the validation matrix's rails); odd Δr, flange contact inside the table."""

@@ -46,6 +46,7 @@ def vdp_py(mu):
     return lambda t, y: np.array([y[1], mu * (1.0 - y[0] ** 2) * y[1] - y[0]])
 
 
+@pytest.mark.slow
 def test_harmonic_oscillator_closed_form():
     w = 2.0 * np.pi
     r = integrate(oscillator, (w,), np.array([1.0, 0.0]), 10.0, dt_out=0.01, rtol=1e-10,
@@ -74,6 +75,7 @@ def test_rk4_is_its_stability_polynomial_on_a_linear_system():
     assert r.n_steps == 200 and r.n_rhs == 800 and r.n_rejected == 0
 
 
+@pytest.mark.slow
 def test_dopri5_dense_output_is_exact_for_quartic_solutions():
     """The order-4 continuous extension reproduces y = t^4 exactly between step points."""
     r = integrate(power_law, (1.0, 4.0), np.array([0.0]), 3.0, dt_out=0.07, step=0.3,
@@ -83,6 +85,7 @@ def test_dopri5_dense_output_is_exact_for_quartic_solutions():
 
 
 @pytest.mark.parametrize("mu", [1.0, 5.0])
+@pytest.mark.slow
 def test_van_der_pol_against_solve_ivp(mu):
     y0, t_end = np.array([2.0, 0.0]), 15.0
     ours = integrate(van_der_pol, (mu,), y0, t_end, dt_out=0.05, rtol=1e-10, atol=1e-12)

@@ -29,6 +29,7 @@ def test_simulate_writes_png_csv_and_json(cli, tmp_path):
 
 
 @pytest.mark.parametrize("search", ["bisection", "ramp"])
+@pytest.mark.slow
 def test_critical_nonlinear_json(cli, search):
     code, out, err = cli("critical", "bogie6", "--method", "nonlinear", "--search", search,
                          "--clearance", "10mm", "--json")
@@ -46,6 +47,7 @@ def test_critical_nonlinear_json(cli, search):
     assert len(data["runs"]) == data["n_runs"] >= 5
 
 
+@pytest.mark.slow
 def test_critical_nonlinear_text_and_perturbation(cli):
     code, out, _ = cli("critical", "bogie6", "--method", "nonlinear", "--clearance", "10mm",
                        "--perturbation", "5mm")

@@ -70,6 +70,7 @@ def test_bad_perturbation(kwargs, pattern):
         Perturbation(**kwargs)
 
 
+@pytest.mark.slow
 def test_rk4_step_within_the_estimate_runs(bogie):
     limit = check_step(bogie, 50.0, 1e-6)
     assert 1e-4 < limit < 0.1

@@ -32,6 +32,7 @@ def bogie10():
     return load("bogie6", ["contact.flange_clearance=0.010"])
 
 
+@pytest.mark.slow
 def test_bisection_and_ramp_agree_below_linear(bogie10):
     lin = critical_speed(bogie10).critical_speed_ms
     pert = default_perturbation(bogie10)
@@ -53,6 +54,7 @@ def test_bisection_and_ramp_agree_below_linear(bogie10):
     assert [r["start"] for r in rmp.runs][:2] == ["perturbation", "continued"]
 
 
+@pytest.mark.slow
 def test_process_pool_gives_the_serial_result(bogie10):
     pert = Perturbation(0.012)
     opts = RunOptions(duration=20.0)

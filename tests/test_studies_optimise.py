@@ -20,6 +20,7 @@ def dense():
     return sweep("bogie6", {KX: np.linspace(2.0e6, 30.0e6, 29)}, "linear", executor="serial")
 
 
+@pytest.mark.slow
 def test_one_parameter_optimum_is_at_least_the_best_of_a_dense_sweep(dense, tmp_path):
     res = optimise("bogie6", {KX: (2.0e6, 30.0e6)}, "linear", executor="local", workers=2,
                    maxiter=20, popsize=8, output=tmp_path / "opt")
@@ -45,6 +46,7 @@ def test_one_parameter_optimum_is_at_least_the_best_of_a_dense_sweep(dense, tmp_
     assert again.best_x == res.best_x
 
 
+@pytest.mark.slow
 def test_constraint_is_respected_and_binds(dense):
     k = int(np.nanargmax(dense.grid()))
     limit = float(0.6 * dense.axes[0].values[k])  # below the unconstrained optimum

@@ -44,6 +44,7 @@ def _journal_points(path):
     return points
 
 
+@pytest.mark.slow
 def test_killed_sweep_resumes_without_recomputing(tmp_path, monkeypatch):
     out = tmp_path / "coach.csv"
     journal = out.with_suffix(".jsonl")

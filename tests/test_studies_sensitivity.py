@@ -98,6 +98,7 @@ def test_eligible_parameters_skip_positions_and_group_identical_items():
     assert "springs.secondary_frame*.damping.x" not in grouped
 
 
+@pytest.mark.slow
 def test_bogie6_ranking_on_the_pool_matches_serial():
     keys = ["springs.primary_*.stiffness.x", "springs.primary_*.stiffness.y",
             "contact.conicity"]

@@ -63,6 +63,7 @@ def _random_states(model, rng, count=10):
 @pytest.mark.parametrize("build", [lambda: railstab.load("coach_yd"),
                                    lambda: _with_friction("coach_yd"),
                                    lambda: _with_friction("coach")])
+@pytest.mark.slow
 def test_compiled_rhs_equals_numpy_rhs_with_dampers(build):
     model = build()
     speed = 60.0
@@ -97,6 +98,7 @@ def test_numpy_damper_laws_by_hand():
                                                                                  rel=1e-12)
 
 
+@pytest.mark.slow
 def test_compiled_equals_solve_ivp_coach_yd():
     # 2 s of coach_yd at 80 m/s from a 5 mm mode-shaped start: the yaw dampers go through
     # blow-off on every swing of the start, then settle below it
@@ -126,6 +128,7 @@ def test_compiled_equals_solve_ivp_coach_yd():
     assert errors[2] < 2e-8 and z_errors[2] < 2e-8
 
 
+@pytest.mark.slow
 def test_friction_damper_model_runs_in_all_three_faces():
     model = _with_friction("coach")
     speed = 60.0

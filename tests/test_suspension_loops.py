@@ -63,7 +63,8 @@ def test_linear_range_loop_is_the_complex_stiffness_ellipse(coach_yd, amp, freq)
                                atol=1e-6 * loop.peak_force)
 
 
-@pytest.mark.parametrize("amp,freq", [(2e-3, 5.0), (4e-3, 7.5), (1e-2, 2.0)])
+@pytest.mark.parametrize("amp,freq", [(2e-3, 5.0), (4e-3, 7.5),
+                                      pytest.param(1e-2, 2.0, marks=pytest.mark.slow)])
 def test_blowoff_loop_harmonics_equal_the_first_harmonic_face(coach_yd, amp, freq):
     # the face integrates the cycle by RK4 at PERIOD_STEPS = 512 per period: across the kink
     # of the blow-off its error is ~2e-5 (it falls as h² with more steps); hence 1e-4
@@ -141,6 +142,7 @@ def test_friction_loop_against_den_hartog():
     assert loop.dissipated_energy < coulomb
 
 
+@pytest.mark.slow
 def test_quasilinear_bookkeeping_matches_the_loop(coach_yd):
     # the per-damper entry of the quasilinear coefficients (amplitude |t.Q|, the hunting ω)
     # equals the element loop at that amplitude and frequency
