@@ -10,11 +10,11 @@ A wheelset hunts while its amplitude stays above the 0.1 mm hunting threshold.
 railstab runs ``dtu_cooperrider`` (DYTSI's car, DYTSI's RSGEO table) with each wheelset spin
 (``contact.wheelset_spin``): ``free`` (the default, the axle's moment balance at every
 instant), ``dynamic`` (the spin perturbation a state, DYTSI's formulation) and ``fixed``
-(Ω = V/r0, railstab before issue 19). DYTSI is run when it is built (``DYTSI_BIN``: the
-binary, ``DYTSI_INPUT``: its ``input/InputFiles`` folder, ``DYTSI_RUNNER``: a script that runs
-a down-sweep and writes its JSON, see ``docs/validation.md``), as published and with its
-gyroscopic wheelset moments corrected (``DYTSI_GYROFIX=1``); otherwise its published numbers
-(:data:`DYTSI_PUBLISHED`) stand beside railstab's.
+(Ω = V/r0, railstab before issue 19). DYTSI's own down-sweeps, as published and with its
+gyroscopic wheelset moments corrected (``DYTSI_GYROFIX=1``), are read from ``DYTSI_RESULTS`` or
+run when DYTSI is built (``DYTSI_BIN``, ``DYTSI_INPUT``, ``DYTSI_RUNNER``: see
+:func:`dytsi_sweep`); without them its published numbers (:data:`DYTSI_PUBLISHED`) stand beside
+railstab's.
 
 Needs DYTSI's RSGEO table (LGPL-3.0, not shipped with railstab): ``--table PATH`` or
 ``RAILSTAB_REFERENCE``. Writes ``bench/results/dytsi_peer.json`` and
@@ -120,17 +120,49 @@ def end_of(rows: list[dict[str, Any]]) -> dict[str, float | None]:
     return out
 
 
-def dytsi_sweep(env: dict[str, str]) -> dict[str, Any] | None:
-    """DYTSI's own down-sweep through ``DYTSI_RUNNER`` (None when DYTSI is not built)."""
+def dytsi_sweep(variant: str, env: dict[str, str]) -> dict[str, Any] | None:
+    """DYTSI's own down-sweep (``variant`` ``published`` or ``gyrofix``): the JSON a previous
+    run left in ``DYTSI_RESULTS`` (``straight_<variant>.json``), or a new run through
+    ``DYTSI_RUNNER`` (a script taking ``--dytsi --input-dir --variant --env --cycle --start-set
+    --speeds --seconds --workdir --json``, e.g. the project's runner described in
+    docs/validation.md) when ``DYTSI_BIN`` and ``DYTSI_INPUT`` (DYTSI's ``input`` folder) are
+    set; None when DYTSI is not there. A run takes about 25 min of CPU per variant."""
+    saved = os.environ.get("DYTSI_RESULTS")
+    if saved and (Path(saved) / f"straight_{variant}.json").is_file():
+        return json.loads((Path(saved) / f"straight_{variant}.json").read_text())
     binary, runner = os.environ.get("DYTSI_BIN"), os.environ.get("DYTSI_RUNNER")
     inputs = os.environ.get("DYTSI_INPUT")
     if not (binary and runner and inputs and Path(binary).is_file()):
         return None
-    out = RESULTS / f"dytsi_{'_'.join(f'{k}{v}' for k, v in env.items()) or 'published'}.json"
-    cmd = [sys.executable, runner, "--binary", binary, "--input", inputs, "--json", str(out),
-           "--speeds", ",".join(f"{v:g}" for v in SPEEDS)]
-    subprocess.run(cmd, env={**os.environ, **env}, check=True)
+    out = RESULTS / f"dytsi_straight_{variant}.json"
+    cmd = [sys.executable, runner, "--dytsi", binary, "--input-dir", inputs,
+           "--variant", variant, "--cycle", "120:30", "--start-set",
+           "LLWheelSetValues:Y=0.005", "--speeds", ",".join(f"{v:g}" for v in SPEEDS),
+           "--seconds", "10", "--workdir", str(RESULTS / f"dytsi_{variant}"),
+           "--json", str(out)]
+    for k, v in env.items():
+        cmd += ["--env", f"{k}={v}"]
+    subprocess.run(cmd, check=True)
     return json.loads(out.read_text())
+
+
+def dytsi_rows(res: dict[str, Any]) -> list[str]:
+    """DYTSI's measured down-sweeps beside railstab's free spin (markdown), where they ran."""
+    free = next((r for r in res["railstab"] if r["spin"] == "free"), None)
+    lines = []
+    for variant, run in res.get("dytsi", {}).items():
+        if not run or free is None:
+            continue
+        lines.append(f"\nDYTSI {variant} (measured) vs railstab free, % per wheelset")
+        ours = {r["speed_ms"]: r for r in free["speeds"]}
+        for row in run["speeds"]:
+            v = float(row["speed_ms"])
+            if v not in ours or not any(ours[v]["hunting"]):
+                continue
+            diffs = [100.0 * (ours[v]["amp_mm"][w] / row["amp_mm"][w] - 1.0)
+                     for w in WHEELSETS if row["amp_mm"].get(w)]
+            lines.append(f"  {v:5.0f} m/s: " + " ".join(f"{d:+5.1f}" for d in diffs))
+    return lines
 
 
 def table_rows(res: dict[str, Any]) -> list[str]:
@@ -210,11 +242,11 @@ def main() -> None:
             print(f"skipped: DYTSI's RSGEO table not found at {table} (--table PATH)")
             return
         res = {"railstab": [railstab_sweep(table, s) for s in args.spins.split(",")],
-               "dytsi": {"published": dytsi_sweep({}),
-                         "gyrofix": dytsi_sweep({"DYTSI_GYROFIX": "1"})}}
+               "dytsi": {"published": dytsi_sweep("published", {}),
+                         "gyrofix": dytsi_sweep("gyrofix", {"DYTSI_GYROFIX": "1"})}}
         RESULTS.mkdir(parents=True, exist_ok=True)
         (RESULTS / "dytsi_peer.json").write_text(json.dumps(res, indent=1))
-    print("\n".join(table_rows(res)))
+    print("\n".join(table_rows(res) + dytsi_rows(res)))
     print(plot(res, FIGURES / "validation_dytsi_branch.png"))
 
 
