@@ -142,12 +142,7 @@ def read_rsgeo(path: str | Path, *, dy: float | None = None) -> ContactTable:
             raise ValueError(f"{path}: line {number}: expected {len(RSGEO_COLUMNS)} numbers, "
                              f"got {len(parts)} values (a cut or malformed row; every row "
                              "counts)")
-        try:
-            rows.append([float(p) for p in parts])
-        except ValueError:
-            bad = next(p for p in parts if not _is_number(p))
-            raise ValueError(f"{path}: line {number}: not a number: "
-                             f"{_checks.excerpt(bad)}") from None
+        rows.append(_row_numbers(path, number, parts))
     raw = np.array(rows)
     columns = {name: raw[:, k] for k, name in enumerate(RSGEO_COLUMNS)}
     meta = {"kind": "external", "format": "rsgeo", "file": str(path),
@@ -263,15 +258,20 @@ def _read_rows(path: Path, lines: list[str], start: int, width: int) -> np.ndarr
         if len(cells) != width:
             raise ValueError(f"{path}: line {number}: expected {width} values (one per column "
                              f"of the header), got {len(cells)}")
-        try:
-            rows.append([float(c) for c in cells])
-        except ValueError:
-            bad = next(c for c in cells if not _is_number(c))
-            raise ValueError(f"{path}: line {number}: not a number: "
-                             f"{_checks.excerpt(bad.strip())}") from None
+        rows.append(_row_numbers(path, number, cells))
     if not rows:
         raise ValueError(f"{path}: a header and no data rows")
     return np.array(rows, dtype=np.float64)
+
+
+def _row_numbers(path: Any, number: int, cells: list[str]) -> list[float]:
+    """The numbers of one table row; a cell that is not one is refused with its file and line."""
+    try:
+        return [float(c) for c in cells]
+    except ValueError:
+        bad = next(c for c in cells if not _is_number(c))
+        raise ValueError(f"{path}: line {number}: not a number: "
+                         f"{_checks.excerpt(bad.strip())}") from None
 
 
 def _is_number(text: str) -> bool:
