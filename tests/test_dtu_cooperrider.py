@@ -89,18 +89,25 @@ def test_taylor_face_is_the_derivative_of_the_forces_face(dtu):
 
 @pytest.mark.slow
 def test_nonlinear_ramp_and_bisection_agree(dtu):
-    """Two independent searches of the nonlinear critical speed (continuation down the branch
-    from a large cycle at 120 m/s; bisection on runs started in the hunting mode's shape)
-    find the same fold within their tolerances, well below the Hopf point (the branch is
-    subcritical: flange-bounded cycles exist far below the linear critical speed)."""
+    """Two independent searches of the nonlinear critical speed: continuation down the branch
+    from a large cycle at 120 m/s (ramp) and bisection on runs started in the hunting mode's
+    shape. A fixed start can only miss a cycle's basin, so the bisection may overstate the fold
+    but never find hunting below the continuation (DESIGN: "an arbitrary start can miss the
+    cycle's basin of attraction and overstate the speed"); with free-rolling wheelsets the 5 mm
+    start misses the low cycles of the trailing bogie by 3.7 m/s (59.25 against 63.0), with the
+    spin held at V/r0 the two agreed within 0.6 m/s. Both lie far below the Hopf point (the
+    branch is subcritical)."""
     from railstab.analysis.nonlinear import bisection, ramp
 
     r = ramp(dtu, v_start=120.0, tol=0.25)
     b = bisection(dtu, tol=0.25)
     assert r.critical_speed_ms is not None and b.critical_speed_ms is not None
-    assert abs(r.critical_speed_ms - b.critical_speed_ms) <= 1.5
+    assert r.critical_speed_ms <= b.critical_speed_ms + 0.5  # the two tolerances
     linear = critical_speed(dtu, v_min=50.0, v_max=200.0).critical_speed_ms
     assert b.critical_speed_ms < 0.8 * linear
+    fixed = load("dtu_cooperrider", [TABLE, "contact.wheelset_spin=fixed"])
+    rf, bf = ramp(fixed, v_start=120.0, tol=0.25), bisection(fixed, tol=0.25)
+    assert abs(rf.critical_speed_ms - bf.critical_speed_ms) <= 1.5
 
 
 #: DYTSI's limit cycles on the straight-track case, rebuilt from its source and run with its own

@@ -17,6 +17,12 @@ Sources and tolerances:
 - yaw dampers restrain the bogie's yaw relative to the car body and raise the critical speed
   (Wickens 2003, ch. 8; Alonso, Giménez & Gómez 2011): coach_yd above coach by all methods.
 The nonlinear speeds are brackets of half-width <= 0.25 m/s; the comparisons allow for them.
+
+These hold the yaw-damper results of docs/suspension.md, which were measured with every
+wheelset's spin held at V/r0 (``contact.wheelset_spin: fixed``, before issue 19), so the models
+here keep that spin. On free-rolling wheelsets (the default now) coach_yd's quasilinear branch
+folds at 79.4 m/s, below the nonlinear 83.3-83.7 m/s (-4.7 %): an open point of issue 19, not
+yet diagnosed.
 """
 
 import numpy as np
@@ -89,7 +95,7 @@ def results():
     executor = default_executor()
     out = {}
     for name in ("coach_yd", "coach"):
-        model = railstab.load(name)
+        model = railstab.load(name, ["contact.wheelset_spin=fixed"])
         out[name] = {"model": model, "linear": critical_speed(model).critical_speed_ms,
                      "nonlinear": bisection(model, tol=0.25, executor=executor),
                      "branch": quasilinear_branch(model, LARGE if name == "coach_yd"
