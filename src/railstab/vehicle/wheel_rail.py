@@ -236,17 +236,12 @@ def wheelset_contact_kernel(y, psi, vy, vpsi, speed, data, y_min, dy, q_left, q_
     row = np.empty(N_DATA)
     out[OUT_OUTSIDE] = _row(data, y_min, dy, y, row)
     roll = row[ROLL]
-    rr = np.empty(2)
-    xi0 = np.empty(2)
-    eta = np.empty(2)
-    phi = np.empty(2)
-    normal = np.empty(2)
-    a = np.empty(2)
-    b = np.empty(2)
+    # the per-wheel quantities in one allocation (rows are views): this is the hot path
+    work = np.empty((13, 2))
+    rr, xi0, eta, phi, normal, a, b = work[0], work[1], work[2], work[3], work[4], work[5], \
+        work[6]
+    cgs, sgs, ycs, fx, fe, mp = work[7], work[8], work[9], work[10], work[11], work[12]
     coef = np.empty((2, 4))
-    cgs = np.empty(2)
-    sgs = np.empty(2)
-    ycs = np.empty(2)
     for side in range(2):
         if side == 0:
             s, r, gam, yc, a1, b1, c0, q = 1.0, row[R_L], row[G_L], row[YC_L], row[A1_L], \
@@ -272,9 +267,6 @@ def wheelset_contact_kernel(y, psi, vy, vpsi, speed, data, y_min, dy, q_left, q_
             phi[side] = vpsi * cg / speed - s * math.sin(gam - s * roll) / r0
         for k in range(4):
             coef[side, k] = row[c0 + k]
-    fx = np.empty(2)
-    fe = np.empty(2)
-    mp = np.empty(2)
     beta = 0.0
     if spin_mode == SPIN_FREE:
         beta, ok = free_spin(law_id, rr, xi0, eta, phi, normal, a, b, coef, mu, shear_modulus,

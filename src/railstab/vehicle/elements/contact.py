@@ -290,9 +290,10 @@ class WheelsetContact(NonlinearElement):
         return f, rates[:, None]
 
     def _free_spin(self, law, zero_creep, r, normal) -> np.ndarray:
-        """β (P,) with Σ r F_x = T by bisection (independent of the kernel's secant): Σ r F_x
-        rises with β; the bracket holds every wheel's zero-creepage β (T = 0) widened by the
-        torque over the axle's least longitudinal creep stiffness."""
+        """β (P,) with Σ r F_x = T by bisection (independent of the kernel's Newton and secant
+        steps): Σ r F_x rises with β; the bracket spans every wheel's zero-creepage β, widened
+        by 1e-3 and by four times the torque's share of the axle's adhesion moment r μ ΣN, far
+        enough for both wheels to saturate towards the torque's side."""
         mu = self.surface.friction
         torque = self.axle_torque
         widen = 1e-3 + 4.0 * abs(torque) / max(float(np.min(r * mu * normal.sum(axis=1)[:, None])),
