@@ -10,7 +10,9 @@
    under ``scipy.integrate.solve_ivp`` (RK45: the same Dormand-Prince pair, same tolerances),
    and the speed-up.
 4. The 10 s coach run with each wheelset spin (``contact.wheelset_spin``: free, the default;
-   dynamic; fixed, the code before issue 19), in the same run, and the ratios to fixed.
+   dynamic; fixed, the kernel's Ω = V/r0 mode — not the code before issue 19, which ran the
+   same problem in 0.044 s against the free spin's 0.087 s, docs/quasilinear.md), in the same
+   run, and the ratios to fixed.
 
 Targets (issue 5): coach rhs with SHE <= 10 µs, 10 s simulated <= 2 s wall, speed-up >= 30;
 (issue 19) the free spin's 10 s run <= 1.5 x the fixed spin's.
