@@ -10,11 +10,13 @@ LOCK_VENV := .lock-venv
 
 .PHONY: demo test test-all lint bench clean install lock
 
-# the pinned install: every package (pip included) at its version in $(CONSTRAINTS)
+# the pinned install: every package (pip included) at its version in $(CONSTRAINTS), then
+# `railstab warmup` compiles and caches the numba kernels once (about a minute)
 $(STAMP): pyproject.toml $(CONSTRAINTS)
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet -c $(CONSTRAINTS) --upgrade pip
 	$(BIN)/python -m pip install --quiet -c $(CONSTRAINTS) -e ".[dev]"
+	$(BIN)/railstab warmup
 	touch $(STAMP)
 
 install: $(STAMP)

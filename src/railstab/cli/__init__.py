@@ -31,6 +31,7 @@ from . import studies as _studies  # noqa: F401
 from . import suspension as _suspension  # noqa: F401
 from . import track as _track  # noqa: F401
 from . import vehicle as _vehicle  # noqa: F401
+from . import warmup as _warmup  # noqa: F401
 from .app import app
 
 __all__ = ["Interrupted", "Terminated", "app", "main", "run"]

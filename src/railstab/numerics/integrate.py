@@ -26,10 +26,14 @@ Hairer, E., Nørsett, S. P. & Wanner, G. (1993). Solving Ordinary Differential E
 
 from __future__ import annotations
 
+import hashlib
+import importlib.util
 import math
+import sys
 import threading
 from collections.abc import Callable
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -37,99 +41,19 @@ from numba import config, njit
 from numba.extending import is_jitted
 
 from railstab import _checks
+from railstab.numerics.rk_tableau import (
+    INTERRUPTED,
+    MAX_STEPS,
+    OK,
+    STEP_TOO_SMALL,
+)
 
-OK, MAX_STEPS, STEP_TOO_SMALL, DIVERGED, INTERRUPTED = 0, 1, 2, 3, 4
 STATUSES = ("OK", "MAX_STEPS", "STEP_TOO_SMALL", "DIVERGED", "INTERRUPTED")
 #: entries of the kernels' ``info`` array: status, samples written, accepted steps, rhs calls,
 #: rejected steps, index of the bad component, stop request (set by the caller)
 N_INFO, INFO_SAMPLES, INFO_STOP = 7, 1, 6
 METHODS = ("dopri5", "rk4")
-
-# Dormand-Prince 5(4) tableau (Dormand & Prince 1980; HNW I, Table II.5.2).
-C2, C3, C4, C5 = 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0
-A21 = 1.0 / 5.0
-A31, A32 = 3.0 / 40.0, 9.0 / 40.0
-A41, A42, A43 = 44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0
-A51, A52, A53, A54 = 19372.0 / 6561.0, -25360.0 / 2187.0, 64448.0 / 6561.0, -212.0 / 729.0
-A61, A62, A63 = 9017.0 / 3168.0, -355.0 / 33.0, 46732.0 / 5247.0
-A64, A65 = 49.0 / 176.0, -5103.0 / 18656.0
-A71, A73, A74, A75, A76 = 35.0 / 384.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0
-# E = b(order 5) - b(order 4), the error estimate.
-E1, E3, E4, E5 = 71.0 / 57600.0, -71.0 / 16695.0, 71.0 / 1920.0, -17253.0 / 339200.0
-E6, E7 = 22.0 / 525.0, -1.0 / 40.0
-# Continuous extension of order 4 (HNW I, II.6; code DOPRI5, CONTD5).
-D1, D3 = -12715105075.0 / 11282082432.0, 87487479700.0 / 32700410799.0
-D4 = -10690763975.0 / 1880347072.0
-D5, D6, D7 = 701980252875.0 / 199316789632.0, -1453857185.0 / 822651844.0, 69997945.0 / 29380423.0
-# Step-size control (HNW I, II.4 and the code DOPRI5): safety, bounds of h_new/h, PI exponent.
-SAFE, FAC_MIN, FAC_MAX, BETA = 0.9, 0.2, 10.0, 0.04
-EXPO1 = 0.2 - 0.75 * BETA
-UROUND = 2.3e-16
-
-
-# Model-independent pieces: cached on disk (no dispatcher in their types), compiled once.
-@njit(cache=True)
-def _first_bad(y, bound):
-    """Index of the first component that is non-finite or beyond its bound, else -1."""
-    for i in range(y.size):
-        if not (abs(y[i]) <= bound[i]):  # also catches NaN
-            return i
-    return -1
-
-
-@njit(cache=True)
-def _comb(out, y, h, c1, k1, c2, k2, c3, k3, c4, k4, c5, k5):
-    """``out = y + h (c1 k1 + ... + c5 k5)``."""
-    for i in range(y.size):
-        out[i] = y[i] + h * (c1 * k1[i] + c2 * k2[i] + c3 * k3[i] + c4 * k4[i] + c5 * k5[i])
-
-
-@njit(cache=True)
-def _error_norm(h, y, ynew, k1, k3, k4, k5, k6, k7, rtol, atol):
-    """RMS of the embedded error estimate scaled by ``atol + rtol max(|y|, |y_new|)``."""
-    err = 0.0
-    for i in range(y.size):
-        e = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i])
-        err += (e / (atol[i] + rtol * max(abs(y[i]), abs(ynew[i])))) ** 2
-    return math.sqrt(err / y.size)
-
-
-@njit(cache=True)
-def _scaled_norms(y, f0, f1, h0, rtol, atol):
-    """Norms ``||y||``, ``||f0||``, ``||f1 - f0|| / h0`` of the starting-step estimate."""
-    d0, d1, d2 = 0.0, 0.0, 0.0
-    for i in range(y.size):
-        sc = atol[i] + rtol * abs(y[i])
-        d0 += (y[i] / sc) ** 2
-        d1 += (f0[i] / sc) ** 2
-        d2 += ((f1[i] - f0[i]) / sc) ** 2
-    n = y.size
-    return math.sqrt(d0 / n), math.sqrt(d1 / n), math.sqrt(d2 / n) / h0
-
-
-@njit(cache=True)
-def _dense(ts, ys, n_done, n_out, t0, dt_out, t, h, t_new, y, ynew, k1, k3, k4, k5, k6, k7, r):
-    """Write the samples in (t, t_new] from the order-4 continuous extension; new n_done."""
-    if n_done >= n_out or t0 + n_done * dt_out > t_new:
-        return n_done
-    for i in range(y.size):  # r[0..3] = rcont2..rcont5 of the code DOPRI5 (CONTD5)
-        ydiff = ynew[i] - y[i]
-        bspl = h * k1[i] - ydiff
-        r[0, i] = ydiff
-        r[1, i] = bspl
-        r[2, i] = ydiff - h * k7[i] - bspl
-        r[3, i] = h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i]
-                       + D7 * k7[i])
-    while n_done < n_out and t0 + n_done * dt_out <= t_new:
-        t_out = t0 + n_done * dt_out
-        th = min(1.0, max(0.0, (t_out - t) / h))
-        th1 = 1.0 - th
-        ts[n_done] = t_out
-        for i in range(y.size):
-            ys[n_done, i] = y[i] + th * (r[0, i] + th1 * (r[1, i] + th * (r[2, i]
-                                                                           + th1 * r[3, i])))
-        n_done += 1
-    return n_done
+_KERNELS_FILE = Path(__file__).with_name("rk_kernels.py")
 
 
 class Integrator(NamedTuple):
@@ -146,8 +70,16 @@ _MEMO: dict[int, Integrator] = {}
 def make_integrator(rhs: Callable[..., None]) -> Integrator:
     """Build (once per process and per ``rhs``) the DOPRI5 and RK4 kernels for ``rhs``.
 
-    The kernels are ``@njit`` closures over ``rhs``, compiled at their first call (per ``params``
-    type) and memoised here; they can also be called from other jitted code. Kernel arguments:
+    The kernels are the functions of ``rk_kernels.py``, loaded as a fresh module per ``rhs``
+    with its global ``rhs`` bound, compiled at their first call (per ``params`` type) and
+    memoised here; they can also be called from other jitted code. When ``rhs`` is itself a
+    dispatcher cached on disk (``@njit(cache=True)`` at module level), the kernels are cached
+    too, under a name made of ``rhs``'s module, name and bytecode hash, so that a new process
+    loads them instead of compiling (about 9 s for the coach). Like every numba cache, it does
+    not see a change in a function that ``rhs`` calls from another file: delete the
+    ``__pycache__/*.nbi``/``*.nbc`` files after editing the compiled model.
+
+    Kernel arguments:
 
     - ``dopri5(params, y0, t0, dt_out, n_out, rtol, atol, h_max, h_init, max_steps, bound,
       info)``
@@ -163,143 +95,32 @@ def make_integrator(rhs: Callable[..., None]) -> Integrator:
     key = id(rhs)
     if key in _MEMO and _MEMO[key].rhs is rhs:
         return _MEMO[key]
-
-    @njit(nogil=True)
-    def dopri5(params, y0, t0, dt_out, n_out, rtol, atol, h_max, h_init, max_steps, bound,
-               info):
-        n = y0.size
-        ts, ys = np.empty(n_out), np.empty((n_out, n))
-        k1, k2, k3, k4 = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
-        k5, k6, k7 = np.empty(n), np.empty(n), np.empty(n)
-        y, ynew, yt, r = y0.copy(), np.empty(n), np.empty(n), np.empty((4, n))
-        t_last = t0 + (n_out - 1) * dt_out
-        ts[0], ys[0, :] = t0, y0
-        n_done, n_steps, n_rej, n_attempt, t = 1, 0, 0, 0, t0
-        rhs(t, y, params, k1)
-        n_rhs = 1
-        bad = _first_bad(k1, np.full(n, np.inf))
-        status = DIVERGED if bad >= 0 else OK
-        h = min(h_init, h_max)
-        if status == OK and h <= 0.0:  # starting step (HNW I, II.4)
-            d0, d1, _ = _scaled_norms(y, k1, k1, 1.0, rtol, atol)
-            h0 = min(0.01 * d0 / d1 if (d0 > 1e-10 and d1 > 1e-10) else 1e-6, h_max)
-            _comb(yt, y, h0, 1.0, k1, 0.0, k1, 0.0, k1, 0.0, k1, 0.0, k1)
-            rhs(t + h0, yt, params, k2)
-            n_rhs += 1
-            _, _, d2 = _scaled_norms(y, k1, k2, h0, rtol, atol)
-            der = max(d1, d2)
-            h1 = (0.01 / der) ** 0.2 if der > 1e-15 else max(1e-6, 1e-3 * h0)
-            h = min(100.0 * h0, h1, h_max)
-        facold, rejected, nonfinite = 1e-4, False, False
-        while status == OK and n_done < n_out:
-            if n_attempt >= max_steps:
-                status = MAX_STEPS
-                break
-            if info[6] != 0:
-                status = INTERRUPTED
-                break
-            if 0.1 * h <= abs(t) * UROUND or h < 1e-300:
-                status = DIVERGED if nonfinite else STEP_TOO_SMALL
-                break
-            last = t + 1.01 * h >= t_last
-            if last:
-                h = t_last - t
-            n_attempt += 1
-            _comb(yt, y, h, A21, k1, 0.0, k1, 0.0, k1, 0.0, k1, 0.0, k1)
-            rhs(t + C2 * h, yt, params, k2)
-            _comb(yt, y, h, A31, k1, A32, k2, 0.0, k1, 0.0, k1, 0.0, k1)
-            rhs(t + C3 * h, yt, params, k3)
-            _comb(yt, y, h, A41, k1, A42, k2, A43, k3, 0.0, k1, 0.0, k1)
-            rhs(t + C4 * h, yt, params, k4)
-            _comb(yt, y, h, A51, k1, A52, k2, A53, k3, A54, k4, 0.0, k1)
-            rhs(t + C5 * h, yt, params, k5)
-            _comb(yt, y, h, A61, k1, A62, k2, A63, k3, A64, k4, A65, k5)
-            rhs(t + h, yt, params, k6)
-            _comb(ynew, y, h, A71, k1, A73, k3, A74, k4, A75, k5, A76, k6)
-            t_new = t_last if last else t + h
-            rhs(t_new, ynew, params, k7)
-            n_rhs += 6
-            err = _error_norm(h, y, ynew, k1, k3, k4, k5, k6, k7, rtol, atol)
-            if not math.isfinite(err):  # overflow or NaN inside the step: retry much smaller
-                nonfinite, rejected = True, True
-                n_rej += 1
-                h *= 0.1
-                continue
-            nonfinite = False
-            fac11 = err**EXPO1
-            fac = max(1.0 / FAC_MAX, min(1.0 / FAC_MIN, fac11 / facold**BETA / SAFE))
-            h_new = h / fac  # PI (Lund-stabilised) control, HNW I, II.4 and code DOPRI5
-            if err <= 1.0:
-                bad = _first_bad(ynew, bound)
-                if bad >= 0:
-                    status = DIVERGED
-                    break
-                facold = max(err, 1e-4)
-                n_steps += 1
-                n_done = _dense(ts, ys, n_done, n_out, t0, dt_out, t, h, t_new, y, ynew,
-                                k1, k3, k4, k5, k6, k7, r)
-                info[1] = n_done
-                y, ynew = ynew, y
-                k1, k7 = k7, k1  # first same as last
-                t = t_new
-                h_new = min(h_new, h_max)
-                if rejected:
-                    h_new = min(h_new, h)
-                rejected = False
-            else:
-                h_new = h / min(1.0 / FAC_MIN, fac11 / SAFE)
-                rejected = True
-                n_rej += 1
-            h = h_new
-        info[0], info[1], info[2], info[3], info[4], info[5] = (
-            status, n_done, n_steps, n_rhs, n_rej, bad)
-        return ts, ys, info, t, y
-
-    @njit(nogil=True)
-    def rk4(params, y0, t0, dt_out, n_out, n_sub, max_steps, bound, info):
-        n = y0.size
-        ts, ys = np.empty(n_out), np.empty((n_out, n))
-        k1, k2, k3, k4 = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
-        y, yt = y0.copy(), np.empty(n)
-        ts[0], ys[0, :] = t0, y0
-        h = dt_out / n_sub
-        status, bad, n_done, n_steps, t = OK, -1, 1, 0, t0
-        while n_done < n_out and status == OK:
-            if info[6] != 0:
-                status = INTERRUPTED
-                break
-            for j in range(n_sub):
-                if n_steps >= max_steps:
-                    status = MAX_STEPS
-                    break
-                t = t0 + (n_done - 1) * dt_out + j * h  # no accumulated round-off in t
-                rhs(t, y, params, k1)
-                _comb(yt, y, 0.5 * h, 1.0, k1, 0.0, k1, 0.0, k1, 0.0, k1, 0.0, k1)
-                rhs(t + 0.5 * h, yt, params, k2)
-                _comb(yt, y, 0.5 * h, 1.0, k2, 0.0, k1, 0.0, k1, 0.0, k1, 0.0, k1)
-                rhs(t + 0.5 * h, yt, params, k3)
-                _comb(yt, y, h, 1.0, k3, 0.0, k1, 0.0, k1, 0.0, k1, 0.0, k1)
-                rhs(t + h, yt, params, k4)
-                _comb(yt, y, h / 6.0, 1.0, k1, 2.0, k2, 2.0, k3, 1.0, k4, 0.0, k1)
-                bad = _first_bad(yt, bound)
-                if bad >= 0:
-                    status = DIVERGED
-                    break
-                y, yt = yt, y
-                n_steps += 1
-                t = t0 + (n_done - 1) * dt_out + (j + 1) * h
-            if status == OK:
-                t = t0 + n_done * dt_out
-                ts[n_done], ys[n_done, :] = t, y
-                n_done += 1
-                info[1] = n_done
-        n_rhs = 4 * (n_steps + (status == DIVERGED))  # a failed step made its 4 calls too
-        info[0], info[1], info[2], info[3], info[5] = status, n_done, n_steps, n_rhs, bad
-        return ts, ys, info, t, y
-
-    kernels = Integrator(rhs, dopri5, rk4)
+    tag = _cache_tag(rhs)
+    name = f"railstab.numerics._rk_kernels_{tag or len(_MEMO)}"
+    spec = importlib.util.spec_from_file_location(name, _KERNELS_FILE)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module  # numba's cache refers to the functions' module by name
+    spec.loader.exec_module(module)
+    module.rhs = rhs  # resolved by numba at compile time, as any global
+    compiled = []
+    for py_func in (module.dopri5, module.rk4):
+        if tag is not None:  # the cache file's name: one per right-hand side
+            py_func.__qualname__ = f"{py_func.__name__}_{tag}"
+        compiled.append(njit(nogil=True, cache=tag is not None)(py_func))
+    kernels = Integrator(rhs, *compiled)
     _MEMO[key] = kernels
     return kernels
+
+
+def _cache_tag(rhs: Callable[..., None]) -> str | None:
+    """A file-name-safe tag naming a disk-cached ``rhs`` (module, name, bytecode), else None."""
+    py_func = getattr(rhs, "py_func", None)
+    cache = getattr(rhs, "_cache", None)  # numba's NullCache unless @njit(cache=True)
+    if config.DISABLE_JIT or py_func is None or type(cache).__name__ != "FunctionCache":
+        return None
+    code = hashlib.sha256(py_func.__code__.co_code).hexdigest()[:12]
+    name = f"{py_func.__module__}.{py_func.__qualname__}"
+    return "".join(c if c.isalnum() else "_" for c in name) + "_" + code
 
 
 @dataclass(frozen=True, eq=False)
