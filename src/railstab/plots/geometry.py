@@ -194,3 +194,35 @@ def plot_geometry_report(data: dict[str, Any], title: str = "") -> Figure:
             a.grid(True, alpha=0.3)
     fig.suptitle(title or "wheel-rail contact geometry", fontsize=12)
     return fig
+
+
+def plot_contact_points(points, title: str = "") -> Figure:
+    """Three panels of a :class:`~railstab.geometry.contact_search.ContactPoints` over the
+    wheelset's lateral displacement y [mm]: the rolling radius difference Δr [mm]; the contact
+    position on each wheel, S from the taping line [mm]; the contact angle of each wheel [°].
+    Second contact points (two-point contact) are drawn as rings."""
+    fig, axes = subplots(1, 3, figsize=(15, 4.2), dpi=110, layout="constrained")
+    y = points.y * _MM
+    axes[0].plot(y, points.delta_r * _MM, color="k", lw=1.3, label="Δr = r_left − r_right")
+    for side, color in (("left", _LEFT), ("right", _RIGHT)):
+        c = getattr(points, side)
+        axes[1].plot(y, c.s[:, 0] * _MM, color=color, label=f"{side} wheel")
+        axes[2].plot(y, np.degrees(c.gamma[:, 0]), color=color, label=f"γ {side}")
+        two = c.npoints >= 2
+        if np.any(two):
+            axes[1].plot(y[two], c.s[two, 1] * _MM, "o", ms=3.5, mfc="none", mec=color,
+                         label=f"{side}: second point")
+            axes[2].plot(y[two], np.degrees(c.gamma[two, 1]), "o", ms=3.5, mfc="none",
+                         mec=color)
+    for ax, ylabel, sub in (
+            (axes[0], "rolling radius difference Δr [mm]", "rolling radius difference"),
+            (axes[1], "contact on the wheel: S from taping line [mm]", "contact position"),
+            (axes[2], "contact angle in track axes [°]", "contact angles")):
+        ax.set_xlabel("wheelset lateral displacement y [mm]")
+        ax.set_ylabel(ylabel)
+        ax.set_title(sub, fontsize=9.5)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.suptitle(title or "wheel-rail contact points"
+                 + ("" if points.with_roll else " (roll neglected)"), fontsize=11)
+    return fig

@@ -129,3 +129,94 @@ def plot_clearance_sweep(rows: list[dict[str, Any]], title: str = "",
     ax.legend(fontsize=8, loc="lower left")
     ax.set_title(title or "critical speed vs flange clearance", fontsize=10)
     return fig
+
+
+def _run_amplitude(run: dict[str, Any]) -> float:
+    """A run record's end amplitude [m]: ``amplitude_m`` of a search run, or that of its
+    ``classification`` (a refinement run); 0 for a decaying run or one without."""
+    amp = run.get("amplitude_m", (run.get("classification") or {}).get("amplitude_m"))
+    kind = run.get("kind", (run.get("classification") or {}).get("kind"))
+    return 0.0 if amp is None or kind == "decaying" else float(amp)
+
+
+def plot_search(result, title: str = "", ax=None) -> Figure:
+    """The runs of a critical-speed search by time integration: the end amplitude [mm] of each
+    run vs its speed [km/h], hunting runs filled and decaying ones open, the final bracket
+    shaded and the critical speed as a vertical line.
+
+    ``result`` is a :class:`~railstab.analysis.nonlinear.search.NonlinearCriticalSpeed` or a
+    :class:`~railstab.analysis.quasilinear.refine.RefinedFold` (``runs``, ``bracket_ms``,
+    ``critical_speed_ms``); ``ax`` an existing axes to draw on (default: a new figure).
+    """
+    if ax is None:
+        fig, ax = subplots(figsize=(7.5, 4.5), dpi=110, layout="tight")
+    else:
+        fig = ax.figure
+    runs = sorted(result.runs, key=lambda r: r["speed_ms"])
+    v = np.array([r["speed_ms"] for r in runs], dtype=float) * 3.6
+    a = np.array([_run_amplitude(r) for r in runs], dtype=float) * 1e3
+    hunting = np.array([bool(r["hunting"]) for r in runs], dtype=bool)
+    ax.plot(v[hunting], a[hunting], "o", color="C3", ms=6, ls="none", label="hunting")
+    ax.plot(v[~hunting], a[~hunting], "o", color="C0", mfc="none", ms=6, ls="none",
+            label="decaying")
+    if result.bracket_ms is not None:
+        lo, hi = result.bracket_ms
+        ax.axvspan(lo * 3.6, hi * 3.6, color="0.85", label="final bracket")
+    if result.critical_speed_ms is not None:
+        ax.axvline(result.critical_speed_ms * 3.6, color="k", ls="--", lw=1.0,
+                   label=f"critical speed {result.critical_speed_ms * 3.6:.1f} km/h")
+    ax.set_xlabel("speed [km/h]")
+    ax.set_ylabel("end amplitude, wheelset lateral [mm]")
+    ax.set_ylim(bottom=-0.3)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8, loc="upper left")
+    ax.set_title(title or f"{result.method}: {len(runs)} runs, {result.message}", fontsize=10)
+    return fig
+
+
+def plot_en14363(result, title: str = "") -> Figure:
+    """Sliding rms of the band-passed ΣY [kN] of every wheelset vs the start of its window
+    [m] (an :class:`~railstab.analysis.nonlinear.response.EN14363Result`), with the limit."""
+    fig, ax = subplots(figsize=(8.5, 3.8), dpi=110, layout="tight")
+    for k in range(result.rms.shape[1]):
+        ax.plot(result.window_start, result.rms[:, k] * 1e-3, lw=0.9, label=f"wheelset {k}")
+    ax.axhline(result.limit * 1e-3, color="r", ls="--", lw=1.0,
+               label=f"limit {result.limit * 1e-3:.3g} kN")
+    lo, hi = result.band_hz
+    ax.set_xlabel("start of the 100 m window [m]")
+    ax.set_ylabel("ΣY sliding rms [kN]")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8, loc="upper right")
+    ax.set_title(title or f"EN 14363 ΣY rms, band {lo:.3g}-{hi:.3g} Hz: max/limit "
+                 f"{result.ratio:.3f}", fontsize=10)
+    return fig
+
+
+def plot_integration(result, states=None, labels=None, title: str = "", ax=None) -> Figure:
+    """States vs time [s] of an :class:`~railstab.numerics.integrate.IntegrationResult`.
+
+    ``states`` the columns of ``result.y`` to draw (default: all, at most 12); ``labels``
+    their names (default ``x[i]``); the states are drawn in their own SI units.
+    ``ax`` an existing axes to draw on (default: a new figure).
+    """
+    y = np.asarray(result.y)
+    cols = list(range(min(y.shape[1], 12))) if states is None else [int(i) for i in states]
+    for i in cols:
+        if not 0 <= i < y.shape[1]:
+            raise ValueError(f"states: index {i} is outside the {y.shape[1]} states")
+    names = [f"x[{i}]" for i in cols] if labels is None else list(labels)
+    if len(names) != len(cols):
+        raise ValueError(f"labels: {len(names)} given for {len(cols)} states")
+    if ax is None:
+        fig, ax = subplots(figsize=(8.5, 4.2), dpi=110, layout="tight")
+    else:
+        fig = ax.figure
+    for i, name in zip(cols, names, strict=True):
+        ax.plot(result.t, y[:, i], lw=0.9, label=name)
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("state [SI units: m, rad, m/s, rad/s]")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8, ncol=min(len(cols), 4) or 1, loc="upper right")
+    ax.set_title(title or f"{result.method}: {result.status}, {result.n_steps} steps",
+                 fontsize=10)
+    return fig

@@ -283,15 +283,38 @@ def plot_contact_geometry(table, conicity, title: str = "") -> Figure:
     axes[0].set_xlabel("wheelset lateral displacement y [mm]")
     axes[0].set_ylabel("Δr = r_left − r_right [mm]")
     axes[0].set_title("rolling radius difference", fontsize=10)
-    axes[1].plot(conicity.amplitude * 1e3, conicity.tan_gamma_e, "o-", ms=3.5, color="C0")
-    axes[1].set_xlabel("amplitude ŷ [mm]")
-    axes[1].set_ylabel("equivalent conicity tanγe [-]")
-    axes[1].set_title(f"equivalent conicity ({conicity.method})", fontsize=10)
-    axes[1].set_ylim(bottom=0.0)
-    for ax in axes:
-        ax.grid(alpha=0.3)
+    axes[0].grid(alpha=0.3)
+    draw_conicity(axes[1], conicity)
     if title:
         fig.suptitle(title, fontsize=11)
+    return fig
+
+
+def draw_conicity(ax, conicity) -> None:
+    """The equivalent conicity tanγe vs the amplitude ŷ [mm] of a ``ConicityResult`` on ``ax``,
+    with the onset of flange contact (when known) as a dotted line."""
+    ax.plot(conicity.amplitude * 1e3, conicity.tan_gamma_e, "o-", ms=3.5, color="C0")
+    if conicity.flange_clearance is not None:
+        ax.axvline(conicity.flange_clearance * 1e3, color="0.4", ls=":", lw=1.0,
+                   label=f"flange contact {conicity.flange_clearance * 1e3:.3g} mm")
+        ax.legend(fontsize=8, loc="upper left")
+    ax.set_xlabel("amplitude ŷ [mm]")
+    ax.set_ylabel("equivalent conicity tanγe [-]")
+    ax.set_title(f"equivalent conicity ({conicity.method})", fontsize=10)
+    ax.set_ylim(bottom=0.0)
+    ax.grid(alpha=0.3)
+
+
+def plot_conicity(conicity, title: str = "", ax=None) -> Figure:
+    """The equivalent conicity tanγe(ŷ) of a ``ConicityResult`` alone (one panel; ``ax`` an
+    existing axes to draw on, default a new figure)."""
+    if ax is None:
+        fig, ax = subplots(figsize=(6.5, 4.3), dpi=130, layout="constrained")
+    else:
+        fig = ax.figure
+    draw_conicity(ax, conicity)
+    if title:
+        ax.set_title(title, fontsize=10)
     return fig
 
 

@@ -56,19 +56,39 @@ def plot_stability_assessment(assessment, title: str = "") -> Figure:
     fig, axes = subplots(len(results), 1, figsize=(9, 2.6 * len(results)), dpi=110,
                          layout="tight", squeeze=False)
     for ax, r in zip(axes[:, 0], results, strict=True):
-        scale, unit = (1e-3, "kN") if r.unit == "N" else (1.0, r.unit.replace("s2", "s²"))
-        x = r.distance + (50.0 if r.criterion.endswith("_rms") else 0.0)
-        for j, ch in enumerate(r.channels):
-            ax.plot(x, r.values[:, j] * scale, lw=0.9, label=ch)
-        ax.axhline(r.limit * scale, color="r", ls="--", lw=1.0,
-                   label=f"limit {r.limit * scale:.4g} {unit}")
-        verdict = "pass" if r.passed else "FAIL"
-        ax.set_title(f"{r.title}: max/limit {r.ratio:.3f} ({verdict})"
-                     + (f", f0 = {r.f0_hz:.3g} Hz" if r.f0_hz else ""), fontsize=9)
-        ax.set_ylabel(f"[{unit}]")
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=7, ncol=4, loc="upper right")
+        draw_criterion(ax, r)
     axes[-1, 0].set_xlabel("distance [m] (window centre)")
     fig.suptitle(title or f"running stability at {assessment.speed * 3.6:.1f} km/h: "
                  + ("pass" if assessment.passed else "FAIL"), fontsize=10)
+    return fig
+
+
+def draw_criterion(ax, r) -> None:
+    """One EN 14363 criterion (a ``CriterionResult``) on ``ax``: its values vs distance per
+    channel (at the window centres of the 100 m rms), its limit line, verdict in the title."""
+    scale, unit = (1e-3, "kN") if r.unit == "N" else (1.0, r.unit.replace("s2", "s²"))
+    x = r.distance + (50.0 if r.criterion.endswith("_rms") else 0.0)
+    for j, ch in enumerate(r.channels):
+        ax.plot(x, r.values[:, j] * scale, lw=0.9, label=ch)
+    ax.axhline(r.limit * scale, color="r", ls="--", lw=1.0,
+               label=f"limit {r.limit * scale:.4g} {unit}")
+    verdict = "pass" if r.passed else "FAIL"
+    ax.set_title(f"{r.title}: max/limit {r.ratio:.3f} ({verdict})"
+                 + (f", f0 = {r.f0_hz:.3g} Hz" if r.f0_hz else ""), fontsize=9)
+    ax.set_ylabel(f"[{unit}]")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, ncol=4, loc="upper right")
+
+
+def plot_criterion(r, title: str = "", ax=None) -> Figure:
+    """One EN 14363 criterion (a ``CriterionResult``) vs distance with its limit (``ax`` an
+    existing axes to draw on, default a new figure)."""
+    if ax is None:
+        fig, ax = subplots(figsize=(9, 3.2), dpi=110, layout="tight")
+    else:
+        fig = ax.figure
+    draw_criterion(ax, r)
+    ax.set_xlabel("distance [m] (window centre)")
+    if title:
+        ax.set_title(title, fontsize=9)
     return fig
