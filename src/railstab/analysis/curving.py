@@ -28,7 +28,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -47,6 +47,9 @@ from ..vehicle.wheel_rail import (
     OUT_XI_L,
     OUT_XI_R,
 )
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 #: finite-difference step of the Newton Jacobian [m, rad]
 FD_STEP = 1.0e-7
@@ -158,6 +161,19 @@ class CurvingResult:
                 "wheelsets": [w.to_dict() for w in self.wheelsets], "bodies": self.bodies,
                 "converged": self.converged, "message": self.message,
                 "iterations": self.iterations, "residual": self.residual}
+
+    def plot(self, title: str = "") -> Figure:
+        """The wheelsets on their rolling-radius difference and the plan view of the vehicle
+        on the curve (:func:`railstab.plots.curving.plot_curving`).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        # lazy: importing railstab must not import matplotlib
+        from ..plots.curving import plot_curving
+
+        return plot_curving(self, title=title)
 
 
 def _ordered(model: VehicleModel) -> list[int]:

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -12,6 +12,9 @@ from .creep import creep_forces
 from .hertz import STEEL_G, STEEL_NU
 from .laws import LAW_IDS
 from .results import CreepForces
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 __all__ = ["CreepCurve", "creep_curve", "CURVE_DIRECTIONS"]
 
@@ -76,6 +79,19 @@ class CreepCurve:
             "mu": self.mu, "G": self.G, "nu": self.nu,
             "forces": {law: f.to_dict() for law, f in self.forces.items()},
         }
+
+    def plot(self, title: str = "") -> Figure:
+        """Force [-, over μN] vs creepage of every law of the curve
+        (:func:`railstab.plots.contact.plot_creep_curves`).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        # lazy: importing railstab must not import matplotlib
+        from ..plots.contact import plot_creep_curves
+
+        return plot_creep_curves([self], title=title)
 
 
 def creep_curve(

@@ -38,12 +38,16 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from .. import _checks
 from .build import flange_contact
 from .tables import COL_DELTA_R, ContactTable
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 _PANELS, _NODES = 128, 8
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(_NODES)
@@ -119,6 +123,26 @@ class ConicityResult:
         if self.wavelength is not None:
             out["wavelength_m"] = self.wavelength.tolist()
         return out
+
+    def plot(self, title: str = "", ax: Any = None) -> Figure:
+        """Equivalent conicity tanγe [-] vs amplitude ŷ [mm], the onset of flange contact
+        dotted (:func:`railstab.plots.studies.plot_conicity`).
+
+        Parameters
+        ----------
+        title : str
+            Panel title.
+        ax : matplotlib.axes.Axes, optional
+            Draw on this axes (default: a new figure).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        # lazy: importing railstab must not import matplotlib
+        from ..plots.studies import plot_conicity
+
+        return plot_conicity(self, title=title, ax=ax)
 
 
 class _DeltaR:

@@ -28,11 +28,15 @@ computational approach*, CRC Press, ch. 3-4 (contact-point search, two-point con
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .. import _checks
 from .track import PlacedSide, TrackSetup
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 #: default gap below which a second local minimum counts as a second contact point [m]
 #: (a fraction of the Hertzian approach, ~50-80 µm at nominal wheel loads)
@@ -130,6 +134,20 @@ class ContactPoints:
         for name, side in (("left", self.left), ("right", self.right)):
             out[name] = {k: _jsonable(v) for k, v in vars(side).items()}
         return out
+
+    def plot(self, title: str = "") -> Figure:
+        """Δr [mm], the contact position on each wheel [mm] and the contact angles [°] vs the
+        wheelset's lateral displacement [mm], second points ringed
+        (:func:`railstab.plots.geometry.plot_contact_points`).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        # lazy: importing railstab must not import matplotlib
+        from ..plots.geometry import plot_contact_points
+
+        return plot_contact_points(self, title=title)
 
 
 def _jsonable(v: np.ndarray) -> list | float | None:

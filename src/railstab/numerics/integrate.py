@@ -30,13 +30,16 @@ import math
 import threading
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any, NamedTuple
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
 from numba import config, njit
 from numba.extending import is_jitted
 
 from railstab import _checks
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 OK, MAX_STEPS, STEP_TOO_SMALL, DIVERGED, INTERRUPTED = 0, 1, 2, 3, 4
 STATUSES = ("OK", "MAX_STEPS", "STEP_TOO_SMALL", "DIVERGED", "INTERRUPTED")
@@ -343,6 +346,30 @@ class IntegrationResult:
             "t_final": float(self.t_final), "n_steps": self.n_steps, "n_rhs": self.n_rhs,
             "n_rejected": self.n_rejected,
         }
+
+    def plot(self, states: Any = None, labels: Any = None, title: str = "",
+             ax: Any = None) -> Figure:
+        """States vs time [s] (:func:`railstab.plots.nonlinear.plot_integration`).
+
+        Parameters
+        ----------
+        states : sequence of int, optional
+            Columns of ``y`` to draw (default: all, at most 12).
+        labels : sequence of str, optional
+            Their names (default ``x[i]``).
+        title : str
+            Figure title.
+        ax : matplotlib.axes.Axes, optional
+            Draw on this axes (default: a new figure).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        # lazy: importing railstab must not import matplotlib
+        from ..plots.nonlinear import plot_integration
+
+        return plot_integration(self, states=states, labels=labels, title=title, ax=ax)
 
 
 def _frozen(a: np.ndarray) -> np.ndarray:

@@ -30,13 +30,16 @@ import math
 import time
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from .. import limits
 from ..numerics.executors import describe, run_tasks, study_executor
 from ..records import finite_or_none, write_csv, write_json
 from .keys import base_parameters
 from .points import PRELOAD, Method, PointTask, evaluate_point
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 #: the amplitude ŷ [m] of the chart's equivalent conicity (EN 15302's reference amplitude)
 CONICITY_AMPLITUDE = 0.003
@@ -296,6 +299,22 @@ class ChartResult:
             write_json(path, self.to_dict())
         else:
             write_csv(path, self.rows())
+
+    def plot(self, title: str = "") -> Figure:
+        """The stability chart: critical speed [km/h] vs equivalent conicity at 3 mm
+        (:func:`railstab.plots.studies.plot_stability_chart`), or vs curve radius [m] for a
+        chart over radii (:func:`railstab.plots.studies.plot_chart_vs_radius`).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        # lazy: importing railstab must not import matplotlib
+        from ..plots.studies import plot_chart_vs_radius, plot_stability_chart
+
+        if any(c.radius is not None for c in self.cases):
+            return plot_chart_vs_radius(self, title=title)
+        return plot_stability_chart(self, title=title)
 
 
 def check_methods(methods: Iterable[str]) -> tuple[str, ...]:

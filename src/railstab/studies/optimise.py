@@ -30,7 +30,7 @@ from __future__ import annotations
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -51,6 +51,9 @@ from .keys import (
 )
 from .points import PRELOAD, Method, PointTask, evaluate_point
 from .sweep import make_method
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 OBJECTIVES = ("quasilinear", "fold", "linear")
 Progress = Callable[[int, int], None]
@@ -213,6 +216,19 @@ class OptimisationResult:
         write_json(files["result"], self.to_dict())
         write_text(files["best"], to_yaml(self.best_params))
         return files
+
+    def plot(self, title: str = "") -> Figure:
+        """Best critical speed [km/h] so far vs evaluation, and the evaluated designs over the
+        first two parameters (:func:`railstab.plots.studies.plot_optimisation`).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        # lazy: importing railstab must not import matplotlib
+        from ..plots.studies import plot_optimisation
+
+        return plot_optimisation(self, title=title)
 
 
 class _StudyMap:

@@ -45,7 +45,7 @@ import re
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from ..numerics.executors import describe, run_tasks, study_executor
 from ..records import write_csv, write_json
@@ -54,6 +54,9 @@ from .journal import Journal, NullJournal, fingerprint, journal_path
 from .keys import apply, base_parameters, is_number, resolve
 from .points import PRELOAD, Method, PointTask, evaluate_point
 from .sweep import check_output, make_method
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 Progress = Callable[[int, int], None]
 
@@ -238,6 +241,19 @@ class SensitivityResult:
     def to_csv(self, path: Path) -> Path:
         """Write :meth:`rows` as CSV (units in the column names)."""
         return write_csv(path, self.rows())
+
+    def plot(self, top: int = 15, title: str = "") -> Figure:
+        """Ranked bars of the relative sensitivities (∂V/V)/(∂p/p) [-] of the ``top``
+        parameters (:func:`railstab.plots.studies.plot_sensitivity`).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        # lazy: importing railstab must not import matplotlib
+        from ..plots.studies import plot_sensitivity
+
+        return plot_sensitivity(self, top=top, title=title)
 
 
 def _entry(par: Parameter, h: float, v0: float | None, plus: dict[str, Any],

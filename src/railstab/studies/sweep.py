@@ -18,7 +18,7 @@ import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -33,6 +33,9 @@ from .points import (
     PointTask,
     evaluate_point,
 )
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 #: result columns of a row, in CSV order (method extras such as iterations follow)
 RESULT_COLUMNS = ("critical_speed_ms", "critical_speed_kmh", "frequency_hz", "converged",
@@ -167,6 +170,24 @@ class SweepResult:
     def to_csv(self, path: Path) -> Path:
         """Write :meth:`rows` as CSV (SI values; units in the column names)."""
         return write_csv(path, self.rows())
+
+    def plot(self, title: str = "") -> Figure:
+        """Critical speed [km/h] vs the parameter (1-D), or its map over two parameters (2-D),
+        failed points marked by status (:func:`railstab.plots.studies.plot_sweep`).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+
+        Raises
+        ------
+        ValueError
+            A sweep over more than two parameters.
+        """
+        # lazy: importing railstab must not import matplotlib
+        from ..plots.studies import plot_sweep
+
+        return plot_sweep(self, title=title)
 
 
 def write_output(result: Any, output: Path) -> None:

@@ -31,7 +31,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numba import njit
@@ -39,6 +39,9 @@ from numba import njit
 from .. import _checks, limits
 from ..records import write_csv
 from .spectra import COMPONENTS, get_spectrum
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 #: the default wavelength band [m]: EN 13848-1 D1 (3-25 m) and D2 (25-70 m)
 DEFAULT_BAND = (3.0, 70.0)
@@ -321,3 +324,33 @@ class TrackIrregularity:
         return {"source": dict(self.source), "length_m": self.length, "step_m": self.step,
                 "samples": int(self.distance.size),
                 "std_mm": {c: {k: 1e3 * v for k, v in d.items()} for c, d in std.items()}}
+
+    def plot(self, component: str = "alignment", spectrum: Any = None,
+             title: str = "") -> Figure:
+        """``component`` [mm] vs distance [m], and beside it its Welch PSD [m²/(rad/m)]
+        against the target spectrum (:func:`railstab.plots.track.plot_irregularity`).
+
+        Parameters
+        ----------
+        component : str
+            One of ``alignment``, ``gauge``, ``cross_level``, ``vertical``.
+        spectrum : Spectrum or str, optional
+            The target spectrum (or its name); default the spectrum the realisation was drawn
+            from (``source["spectrum"]``), none for a measured record.
+        title : str
+            Figure title.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        # lazy: importing railstab must not import matplotlib
+        from ..plots.track import plot_irregularity
+        from .spectra import get_spectrum
+
+        self.component(component)  # a ValueError naming an unknown component
+        if spectrum is None:
+            spectrum = self.source.get("spectrum")
+        if isinstance(spectrum, str):
+            spectrum = get_spectrum(spectrum)
+        return plot_irregularity(self, spectrum=spectrum, component=component, title=title)

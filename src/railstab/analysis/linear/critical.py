@@ -15,7 +15,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from scipy.optimize import brentq, linear_sum_assignment
@@ -26,6 +26,9 @@ from ...vehicle.load import as_model
 from ...vehicle.model import VehicleModel
 from ..results import CriticalSpeedResult
 from .modes import KMH, eigen, modes_of, state_matrix
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 #: lowest and highest speed [m/s] of the linear and quasilinear critical-speed searches unless
 #: given: 1 m/s, and 150 m/s = 540 km/h, above every service speed
@@ -79,6 +82,30 @@ class EigenSweep:
     def to_rows(self) -> list[dict[str, Any]]:
         """One row per (speed, mode) for CSV output."""
         return list(self.iter_rows())
+
+    def plot(self, title: str = "", max_frequency_hz: float = 30.0,
+             critical_speed_ms: float | None = None) -> Figure:
+        """Root locus, damping ratio and frequency vs speed
+        (:func:`railstab.plots.linear.plot_eigen_sweep`).
+
+        Parameters
+        ----------
+        title : str
+            Figure title.
+        max_frequency_hz : float
+            Modes whose frequency exceeds this [Hz] are left out.
+        critical_speed_ms : float, optional
+            Drawn as a vertical line [m/s].
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        # lazy: importing railstab must not import matplotlib
+        from ...plots.linear import plot_eigen_sweep
+
+        return plot_eigen_sweep(self, title=title, max_frequency_hz=max_frequency_hz,
+                                critical_speed_ms=critical_speed_ms)
 
 
 def eigen_sweep(model: VehicleModel, speeds: np.ndarray,
@@ -155,6 +182,37 @@ class CriticalSpeed(CriticalSpeedResult):
 
     method: str = "linear"
     definition: str = DEFINITION
+
+    def plot(self, model: VehicleModel, speeds: np.ndarray | None = None, title: str = "",
+             max_frequency_hz: float = 30.0) -> Figure:
+        """The root locus the critical speed comes from: eigenvalues, damping ratio and
+        frequency vs speed of ``model`` (:func:`eigen_sweep`, drawn by
+        :func:`railstab.plots.linear.plot_eigen_sweep`), the critical speed as a line.
+
+        The result holds no eigenvalues of its own, so the sweep is computed here: pass the
+        model the result was computed for.
+
+        Parameters
+        ----------
+        model : VehicleModel
+            The vehicle of this result.
+        speeds : numpy.ndarray, optional
+            Speeds of the sweep [m/s]; default 60 speeds over the searched range
+            (``settings["v_min_ms"]`` to ``settings["v_max_ms"]``).
+        title : str
+            Figure title.
+        max_frequency_hz : float
+            Modes whose frequency exceeds this [Hz] are left out.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        if speeds is None:
+            speeds = np.linspace(self.settings.get("v_min_ms", V_MIN),
+                                 self.settings.get("v_max_ms", V_MAX), 60)
+        return eigen_sweep(model, speeds).plot(title=title, max_frequency_hz=max_frequency_hz,
+                                               critical_speed_ms=self.critical_speed_ms)
 
 
 def critical_speed(model: VehicleModel, v_min: float = V_MIN, v_max: float = V_MAX,

@@ -34,7 +34,7 @@ from __future__ import annotations
 
 from concurrent.futures import Executor
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -55,6 +55,9 @@ from .runs import (
 )
 from .search import bisection, linear_speed_range
 from .simulation import KMH, Perturbation, check_history, table_half_width
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 #: duration [s] of each run of the bifurcation diagram (the last half classified)
 BIFURCATION_RUN_S = 20.0
@@ -135,6 +138,32 @@ class BifurcationDiagram:
                 "fold_bracket_ms": None if self.fold_bracket_ms is None
                 else list(self.fold_bracket_ms),
                 "settings": self.settings, "points": list(self.points)}
+
+    def plot(self, title: str = "", critical: dict[str, float | None] | None = None,
+             en14363: bool = True) -> Figure:
+        """Limit-cycle amplitude [mm] vs speed [km/h] of both chains
+        (:func:`railstab.plots.nonlinear.plot_bifurcation`).
+
+        Parameters
+        ----------
+        title : str
+            Figure title.
+        critical : dict, optional
+            Labels to speeds [m/s] drawn as vertical lines; default the linear critical speed
+            of the diagram (when it has one).
+        en14363 : bool
+            Draw the EN 14363 ratio of the ``down`` chain on a second axis.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        # lazy: importing railstab must not import matplotlib
+        from ...plots.nonlinear import plot_bifurcation
+
+        if critical is None:
+            critical = {"linear": self.linear_critical_speed_ms}
+        return plot_bifurcation(self, title=title, critical=critical, en14363=en14363)
 
 
 def _mm(p: dict[str, Any]) -> float | None:
@@ -254,6 +283,21 @@ class ClearanceSweep:
 
     def to_dict(self) -> dict[str, Any]:
         return {"model": self.model, "settings": self.settings, "rows": self.rows()}
+
+    def plot(self, title: str = "",
+             extra: dict[str, list[dict[str, Any]]] | None = None) -> Figure:
+        """Linear and nonlinear critical speed [km/h] vs flange clearance [mm]
+        (:func:`railstab.plots.nonlinear.plot_clearance_sweep`); ``extra`` adds more
+        nonlinear series by label (the rows of another sweep).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        # lazy: importing railstab must not import matplotlib
+        from ...plots.nonlinear import plot_clearance_sweep
+
+        return plot_clearance_sweep(self.rows(), title=title, extra=extra)
 
 
 def _clearance_point(params: dict[str, Any], clearance: float, margin: float, shape: str,

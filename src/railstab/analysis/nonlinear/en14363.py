@@ -42,13 +42,16 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ... import _checks
 from ...records import write_csv, write_json
 from .response import en14363_instability, en14363_limit
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 #: Y/Q limit of UIC 518 on the 2 m sliding mean [-]
 Y_Q_LIMIT = 0.8
@@ -331,6 +334,19 @@ class CriterionResult:
                             "limit": f"{self.limit:.8g}", "unit": self.unit})
         return out
 
+    def plot(self, title: str = "", ax: Any = None) -> Figure:
+        """The criterion's values vs distance [m] per channel with its limit and verdict
+        (:func:`railstab.plots.track.plot_criterion`); ``ax`` an axes to draw on.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        # lazy: importing railstab must not import matplotlib
+        from ...plots.track import plot_criterion
+
+        return plot_criterion(self, title=title, ax=ax)
+
 
 @dataclass(frozen=True, eq=False)
 class StabilityAssessment:
@@ -365,6 +381,19 @@ class StabilityAssessment:
     def to_json(self, path: str | Path) -> Path:
         """:meth:`to_dict` as JSON."""
         return write_json(path, self.to_dict())
+
+    def plot(self, title: str = "") -> Figure:
+        """Every criterion's values vs distance [m] with its limit, one panel each, the ΣY
+        sliding rms first (:func:`railstab.plots.track.plot_stability_assessment`).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        # lazy: importing railstab must not import matplotlib
+        from ...plots.track import plot_stability_assessment
+
+        return plot_stability_assessment(self, title=title)
 
 
 def _labels(labels: Sequence[str] | None, k: int, stem: str) -> tuple[str, ...]:

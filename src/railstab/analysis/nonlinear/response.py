@@ -26,7 +26,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -34,6 +34,9 @@ from railstab import _checks
 from railstab.records import finite_or_none
 
 from ..criterion import HuntingCriterion
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 _DEFAULT = HuntingCriterion()
 
@@ -339,6 +342,19 @@ class EN14363Result:
             "n_windows": int(self.window_start.size),
             "max_rms_per_wheelset": [float(v) for v in self.rms.max(axis=0)],
         }
+
+    def plot(self, title: str = "") -> Figure:
+        """Sliding rms of the band-passed ΣY [kN] per wheelset vs the window start [m], with
+        the limit (:func:`railstab.plots.nonlinear.plot_en14363`).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        # lazy: importing railstab must not import matplotlib
+        from ...plots.nonlinear import plot_en14363
+
+        return plot_en14363(self, title=title)
 
 
 def _dominant_frequency(x: np.ndarray, fs: float) -> float:

@@ -37,7 +37,7 @@ import math
 from collections.abc import Callable
 from concurrent.futures import Executor
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from ..._checks import positive
 from ...numerics.executors import n_workers
@@ -54,6 +54,9 @@ from .runs import (
     run_point,
 )
 from .simulation import Perturbation, check_history, hunting_mode
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 Progress = Callable[[dict[str, Any], int, int], None]
 
@@ -117,6 +120,27 @@ class NonlinearCriticalSpeed(CriticalSpeedResult):
                 "bracket_ms": None if self.bracket_ms is None else list(self.bracket_ms),
                 "linear_critical_speed_ms": self.settings.get("linear_critical_speed_ms"),
                 "n_runs": len(self.runs), "runs": list(self.runs)}
+
+    def plot(self, title: str = "", ax=None) -> Figure:
+        """The runs of the search: each run's end amplitude [mm] vs its speed [km/h], hunting
+        or decaying, the final bracket and the critical speed
+        (:func:`railstab.plots.nonlinear.plot_search`).
+
+        Parameters
+        ----------
+        title : str
+            Figure title.
+        ax : matplotlib.axes.Axes, optional
+            Draw on this axes (default: a new figure).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        # lazy: importing railstab must not import matplotlib
+        from ...plots.nonlinear import plot_search
+
+        return plot_search(self, title=title, ax=ax)
 
 
 def _result(search: str, model: VehicleModel, speed: float | None, best: dict[str, Any] | None,

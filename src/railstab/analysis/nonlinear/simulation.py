@@ -28,7 +28,7 @@ import math
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from functools import cached_property
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -62,6 +62,9 @@ from ...vehicle.wheel_rail import (
 from ..criterion import HuntingCriterion
 from .checks import check_run, check_step
 from .response import ResponseClassification
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 KMH = 3.6
 #: largest wheelset lateral displacement the runs allow beyond the table edge [m]
@@ -387,6 +390,19 @@ class Simulation:
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready summary (no time histories; see :meth:`rows`)."""
         return {"model": self.model.name, **self.summary()}
+
+    def plot(self, title: str = "") -> Figure:
+        """Wheelset lateral displacement [mm], yaw [mrad] and ΣY [kN] vs time [s], with the
+        classification in the title (:func:`railstab.plots.nonlinear.plot_simulation`).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        # lazy: importing railstab must not import matplotlib
+        from ...plots.nonlinear import plot_simulation
+
+        return plot_simulation(self, title=title)
 
 
 def history_bytes(model: VehicleModel, duration: float, dt_out: float) -> float:

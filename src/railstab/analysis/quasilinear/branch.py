@@ -17,7 +17,7 @@ Seydel, R. (2010). *Practical bifurcation and stability analysis*, 3rd ed., Spri
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -30,6 +30,9 @@ from .balance import DEFAULT_HARMONICS, Balance
 from .critical import QuasilinearCriticalSpeed, point_result, settings_of
 from .iteration import DEFAULT_MAX_ITER, DEFAULT_TOL
 from .point import QuasilinearPoint, reference_index, solve_amplitude, taylor_start
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 #: the settled spread of speed and frequency at which a branch point counts as converged
 #: (:func:`~railstab.analysis.quasilinear.iteration.iterate`'s ``speed_tol``)
@@ -139,6 +142,33 @@ class QuasilinearBranch:
                 "fold_speed_kmh": None if self.fold_speed_ms is None
                 else self.fold_speed_ms * KMH,
                 "fold_amplitude_m": self.fold_amplitude_m, "points": self.rows()}
+
+    def plot(self, title: str = "", linear_speed_ms: float | None = None,
+             nonlinear: Any = None, clearance_m: float | None = None) -> Figure:
+        """Bifurcation diagram: amplitude [mm] vs speed [km/h], the stable part solid, the
+        unstable part dashed, the fold marked (:func:`railstab.plots.quasilinear.plot_branch`).
+
+        Parameters
+        ----------
+        title : str
+            Figure title.
+        linear_speed_ms : float, optional
+            The linear critical speed [m/s] (the Hopf point, on the speed axis).
+        nonlinear : object, optional
+            Nonlinear results with ``speeds`` [m/s] and ``amplitudes`` [m] (e.g. a
+            ``BifurcationDiagram``), overlaid as markers.
+        clearance_m : float, optional
+            The flange clearance [m], drawn as a horizontal line.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        # lazy: importing railstab must not import matplotlib
+        from ...plots.quasilinear import plot_branch
+
+        return plot_branch(self, title=title, linear_speed_ms=linear_speed_ms,
+                           nonlinear=nonlinear, clearance_m=clearance_m)
 
 
 def branch_of_points(model: VehicleModel, points: list[QuasilinearPoint],

@@ -27,7 +27,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from ..._checks import positive
 from ...vehicle.model import VehicleModel
@@ -43,6 +43,9 @@ from .point import (
     solve_amplitude,
     taylor_start,
 )
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 #: the definition of the quasilinear critical speed at one amplitude
 DEFINITION = ("speed at which the quasilinear cycle of amplitude amplitude_m (the reference "
@@ -107,6 +110,35 @@ class QuasilinearCriticalSpeed(CriticalSpeedResult):
                 "message": rule.message}
             out["branch"] = None if self.branch is None else self.branch.rows()
         return out
+
+    def plot(self, title: str = "", linear_speed_ms: float | None = None) -> Figure:
+        """The automatic result's branch of limit cycles, amplitude [mm] vs speed [km/h], with
+        its fold (:func:`railstab.plots.quasilinear.plot_branch`); a result at one amplitude
+        (no branch): the convergence history of its point
+        (:func:`railstab.plots.quasilinear.plot_convergence`).
+
+        Parameters
+        ----------
+        title : str
+            Figure title.
+        linear_speed_ms : float, optional
+            The linear critical speed [m/s], drawn on the branch as the Hopf point.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+
+        Raises
+        ------
+        ValueError
+            Neither a branch nor a point to draw.
+        """
+        if self.branch is not None:
+            return self.branch.plot(title=title, linear_speed_ms=linear_speed_ms)
+        if self.point is None:
+            raise ValueError("point: None (this result has neither a branch nor a point "
+                             "to plot)")
+        return self.point.plot(title=title)
 
 
 def settings_of(model: VehicleModel, balance: Balance, v_min: float, v_max: float, tol: float,

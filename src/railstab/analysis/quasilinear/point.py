@@ -25,7 +25,7 @@ system design*, McGraw-Hill, ch. 1-2.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -34,6 +34,9 @@ from ...vehicle.model import VehicleModel
 from ..linear.modes import KMH, Mode, modes_of
 from .balance import DEFAULT_HARMONICS, Balance, Motion
 from .iteration import DEFAULT_MAX_ITER, DEFAULT_TOL, Outcome, State, iterate
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 
 @dataclass(frozen=True)
@@ -114,6 +117,20 @@ class QuasilinearPoint:
                 "harmonics": list(self.motion.harmonics),
                 "third_harmonic_ratio": self.harmonic_ratio(3),
                 "history": list(self.history), "coefficients": self.coefficients}
+
+    def plot(self, title: str = "") -> Figure:
+        """Convergence of the iteration to this point (the seed paper's figure 6): speed (or
+        Re λ at a fixed speed), frequency and residual per iteration
+        (:func:`railstab.plots.quasilinear.plot_convergence`).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        # lazy: importing railstab must not import matplotlib
+        from ...plots.quasilinear import plot_convergence
+
+        return plot_convergence(list(self.history), title=title)
 
 
 def start_state(model: VehicleModel, balance: Balance, mode: Mode, speed: float) -> State:

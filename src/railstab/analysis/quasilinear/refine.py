@@ -18,7 +18,7 @@ Seydel, R. (2010). *Practical bifurcation and stability analysis*, 3rd ed., Spri
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -29,6 +29,9 @@ from ..criterion import HuntingCriterion
 from ..results import CriticalSpeedResult
 from .branch import QuasilinearBranch
 from .point import QuasilinearPoint
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 #: the definition of the refined fold
 DEFINITION = ("lowest speed of sustained hunting near the quasilinear fold: bisection on short "
@@ -75,6 +78,27 @@ class RefinedFold(CriticalSpeedResult):
         return {"fold_speed_ms": self.fold_speed_ms, "tolerance_ms": self.tolerance_ms,
                 "bracket_ms": None if self.bracket_ms is None else list(self.bracket_ms),
                 "n_runs": len(self.runs), "runs": list(self.runs)}
+
+    def plot(self, title: str = "", ax=None) -> Figure:
+        """The short runs of the refinement: each run's end amplitude [mm] vs its speed
+        [km/h], hunting or decaying, the final bracket and the critical speed
+        (:func:`railstab.plots.nonlinear.plot_search`).
+
+        Parameters
+        ----------
+        title : str
+            Figure title.
+        ax : matplotlib.axes.Axes, optional
+            Draw on this axes (default: a new figure).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        # lazy: importing railstab must not import matplotlib
+        from ...plots.nonlinear import plot_search
+
+        return plot_search(self, title=title, ax=ax)
 
 
 def cycle_state(model: VehicleModel, point: QuasilinearPoint, amplitude: float) -> np.ndarray:
