@@ -92,3 +92,28 @@ def plot_criterion(r, title: str = "", ax=None) -> Figure:
     if title:
         ax.set_title(title, fontsize=9)
     return fig
+
+
+def plot_random_response(response, title: str = "") -> Figure:
+    """Three panels of a :class:`~railstab.analysis.quasilinear.random.RandomResponse`: the rms
+    lateral displacement of each wheelset relative to its rails [mm], the rms of its ΣY [kN],
+    and the σ of the statistical linearisation per iteration [mm] (its convergence)."""
+    fig, axes = subplots(1, 3, figsize=(13, 3.8), dpi=110, layout="tight")
+    k = np.arange(np.size(response.sigma_y))
+    names = [f"wheelset {i}" for i in k]
+    axes[0].bar(k, np.asarray(response.sigma_y) * 1e3, color="C0")
+    axes[0].set_ylabel("rms lateral displacement σ_y [mm]")
+    axes[1].bar(k, np.asarray(response.sigma_sum_y) * 1e-3, color="C1")
+    axes[1].set_ylabel("rms ΣY [kN]")
+    for ax in axes[:2]:
+        ax.set_xticks(k, names, fontsize=8)
+        ax.grid(axis="y", alpha=0.3)
+    hist = np.asarray(response.sigma_history, dtype=float) * 1e3
+    axes[2].plot(np.arange(1, hist.size + 1), hist, "o-")
+    axes[2].set_xlabel("iteration")
+    axes[2].set_ylabel("σ of the linearisation [mm]")
+    axes[2].grid(alpha=0.3)
+    lo, hi = response.band
+    fig.suptitle(title or f"{response.spectrum} ({lo:g}-{hi:g} m) at {response.speed * 3.6:.1f} "
+                 f"km/h: {response.message}", fontsize=10)
+    return fig

@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from scipy.integrate import solve_ivp
@@ -31,6 +31,9 @@ from scipy.optimize import brentq, root
 from .._checks import positive
 from ..vehicle.elements.base import Cycle, NonlinearElement
 from ..vehicle.model import VehicleModel
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 #: samples per period of an element loop
 LOOP_SAMPLES = 720
@@ -131,6 +134,19 @@ class ElementLoop:
             for key, (_, values) in self.references.items():
                 out["samples"][f"{key}_n"] = values.tolist()
         return out
+
+    def plot(self, title: str = "") -> Figure:
+        """Force [kN] vs relative displacement [mm] over the cycle, exact and first harmonic
+        (:func:`railstab.plots.suspension.plot_element_loop`).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        # lazy: importing railstab must not import matplotlib
+        from ..plots.suspension import plot_element_loop
+
+        return plot_element_loop(self, title=title)
 
 
 def element_names(model: VehicleModel) -> list[str]:

@@ -32,12 +32,15 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ... import _checks
 from ...vehicle.model import VehicleModel
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 #: the standard deviation the iteration starts from [m]
 START_SIGMA = 1.0e-3
@@ -72,6 +75,19 @@ class RandomResponse:
                 "sigma_sum_y_N": [float(v) for v in self.sigma_sum_y],
                 "converged": self.converged, "message": self.message,
                 "iterations": self.iterations, "sigma_history_m": self.sigma_history}
+
+    def plot(self, title: str = "") -> Figure:
+        """The rms displacement [mm] and ΣY [kN] of each wheelset, and the σ of the
+        linearisation per iteration [mm] (:func:`railstab.plots.track.plot_random_response`).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        # lazy: importing railstab must not import matplotlib
+        from ...plots.track import plot_random_response
+
+        return plot_random_response(self, title=title)
 
 
 def _linearised(model: VehicleModel, sigma: float) -> VehicleModel:
