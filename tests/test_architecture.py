@@ -25,6 +25,11 @@ argument, a file path included. The root ``railstab/__init__.py`` is a facade ab
 (and so is ``railstab/__main__.py``, ``python -m railstab``); from below, only ``__version__``
 may be taken from it.
 
+One sanctioned edge up: the ``plot()`` method of a result imports its drawing function from
+``plots`` inside its body (compute -> result -> plot, as python-control's results do; lazily,
+so that importing railstab does not import matplotlib). Nothing else may import ``plots``
+from below, and not at module level.
+
 Private names: a name with a leading underscore is used only in the module that defines it.
 No module of ``src``, ``tests`` or ``bench`` imports one from another module or reaches one as
 ``module._name``. The private module ``_checks`` is the bottom layer itself and is imported as a
@@ -108,14 +113,30 @@ def layer_of(module: str) -> str | None:
     return parts[1] if len(parts) > 1 and parts[1] != "__main__" else None
 
 
+def plot_method_lines(source: str) -> set[int]:
+    """Lines of the imports inside the body of a method ``plot`` (the sanctioned edge up to
+    ``plots``: a result's figure, imported lazily)."""
+    lines: set[int] = set()
+    for node in ast.walk(ast.parse(source)):
+        if isinstance(node, ast.ClassDef):
+            for item in node.body:
+                if isinstance(item, ast.FunctionDef) and item.name == "plot":
+                    lines |= {n.lineno for n in ast.walk(item)
+                              if isinstance(n, (ast.Import, ast.ImportFrom))}
+    return lines
+
+
 def layer_violations(source: str, module: str, is_package: bool) -> list[str]:
     """Imports of ``module`` that point up the layers or sideways to a sibling package."""
     own = layer_of(module)
     if own is None:  # the root facade
         return []
     out = []
+    lazy_plots = plot_method_lines(source)
     for line, target, name in imports(source, module, is_package):
         other = layer_of(target)
+        if other == "plots" and line in lazy_plots:
+            continue
         if other is None:
             if name != "__version__":
                 what = "the root package" if name is None else f"{name!r} from the root package"
@@ -209,6 +230,15 @@ def test_no_private_names_across_modules(root):
     ("from .. import __version__\n", "railstab.report.build", None),
     ("from .. import load\n", "railstab.studies.keys", "root package"),
     ("import railstab\n", "railstab.cli.demo", "root package"),
+    # a result's plot() may import its figure from plots (lazily), nothing else may
+    ("class R:\n    def plot(self):\n        from ...plots.linear import plot_eigen_sweep\n",
+     "railstab.analysis.linear.critical", None),
+    ("from ...plots.linear import plot_eigen_sweep\n", "railstab.analysis.linear.critical",
+     "higher layer"),
+    ("class R:\n    def draw(self):\n        from ...plots.linear import plot_eigen_sweep\n",
+     "railstab.analysis.linear.critical", "higher layer"),
+    ("class R:\n    def plot(self):\n        from ...cli import run\n",
+     "railstab.analysis.linear.critical", "higher layer"),
 ])
 def test_layer_checker_catches(source, module, expected):
     found = layer_violations(source, module, False)
