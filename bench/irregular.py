@@ -34,9 +34,10 @@ from railstab.analysis.nonlinear.irregular import (
 )
 from railstab.analysis.nonlinear.runs import default_executor
 from railstab.track import TrackIrregularity
+from railstab.units import KMH
 from railstab.vehicle.load import load
 
-SPEED = 200.0 / 3.6
+SPEED = 200.0 / KMH
 LENGTH = 1000.0
 SPECTRUM = "erri-high"
 SEEDS = list(range(1, 11))
@@ -58,7 +59,7 @@ def main() -> None:
                                         executor=executor)
     wall_seeds = time.perf_counter() - t0
     workers = getattr(executor, "_max_workers", None) or os.cpu_count()
-    print(f"coach, {LENGTH:g} m at {SPEED * 3.6:.0f} km/h on {SPECTRUM} (seed 1), from rest")
+    print(f"coach, {LENGTH:g} m at {SPEED * KMH:.0f} km/h on {SPECTRUM} (seed 1), from rest")
     print(f"{'what':<44}{'wall [s]':>10}{'rhs calls':>11}")
     print(f"{'first run in this process (compile incl.)':<44}{first:>10.2f}{sim.n_rhs:>11}")
     print(f"{'one run (best of 3)':<44}{wall:>10.3f}{sim.n_rhs:>11}")

@@ -66,13 +66,14 @@ from typing import Any
 
 import numpy as np
 
+from railstab.units import KMH
+
 HERE = Path(__file__).resolve().parent
 RESULTS = HERE / "results"
 FIGURE = HERE.parent / "docs" / "figures" / "validation_real_errors.png"
 #: the worn wheel (SIMPACK .prw); overridable by the environment
 WORN = Path(os.environ.get("RAILSTAB_WORN_PROFILE",
                            "/work/shared/reference/profiles/worn_high_mileage.prw"))
-KMH = 3.6
 #: the large start of both nonlinear searches [m] (beyond flange contact of S1002/60E1)
 START_M = 0.008
 #: the small start of the third search [m] (1.5 times the hunting threshold) and the length of
@@ -83,7 +84,7 @@ SMALL_START_M = 0.00015
 SMALL_START_S = 60.0
 #: the centre of the searches' brackets [m/s] when neither the linear nor the quasilinear
 #: method has a critical speed in range (400 km/h)
-NO_ESTIMATE_MS = 400.0 / 3.6
+NO_ESTIMATE_MS = 400.0 / KMH
 #: starts of the ramp tried, each 1.25 times higher (from 1.2 times the quasilinear estimate)
 RAMP_TRIES = 6
 #: the three searches; the reference is the lowest speed at which any of them hunts

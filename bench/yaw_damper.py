@@ -47,13 +47,13 @@ from railstab.plots.suspension import (
     plot_element_loops,
     plot_parameter_study,
 )
+from railstab.units import KMH
 from railstab.validation.element_loop import element_loop
 from railstab.vehicle.builtin import YAW_DAMPER
 from railstab.vehicle.load import read_parameters
 
 ROOT = Path(__file__).resolve().parents[1]
 FIGURES = ROOT / "docs" / "figures"
-KMH = 3.6
 #: the quasilinear branch: fine near the Hopf point, 0.25 mm steps through flange contact
 AMPLITUDES = np.r_[[0.02, 0.05, 0.1, 0.2, 0.3, 0.5, 0.75, 1.0, 1.5],
                    np.arange(2.0, 8.001, 0.25)] * 1e-3

@@ -16,6 +16,7 @@ from railstab.analysis.nonlinear.irregular import (
     track_quantities,
 )
 from railstab.track import TrackIrregularity
+from railstab.units import KMH
 from railstab.vehicle.load import load
 
 
@@ -76,10 +77,10 @@ def test_guiding_forces_are_the_wheel_forces(coach):
 def test_a_stable_run_passes_and_a_hunting_run_fails(coach):
     # the coach's linear critical speed is 220 km/h (docs/validation.md); at 150 km/h on low
     # track it runs stably, at 300 km/h on high track it hunts and fails EN 14363's ΣY rms
-    stable = assess_run(run_on_track(coach, 150 / 3.6,
+    stable = assess_run(run_on_track(coach, 150 / KMH,
                                      TrackIrregularity.from_spectrum("erri-low", 700.0, 1)))
     assert stable.passed
-    hunting = assess_run(run_on_track(coach, 300 / 3.6,
+    hunting = assess_run(run_on_track(coach, 300 / KMH,
                                       TrackIrregularity.from_spectrum("erri-high", 700.0, 1)))
     assert not hunting.passed
     assert hunting["sum_y_rms"].ratio > 1.0

@@ -5,6 +5,8 @@ import json
 
 import pytest
 
+from railstab.units import KMH
+
 
 def test_simulate_writes_png_csv_and_json(cli, tmp_path):
     png, table = tmp_path / "run.png", tmp_path / "run.csv"
@@ -40,7 +42,7 @@ def test_critical_nonlinear_json(cli, search):
                 "bracket_ms", "runs", "linear_critical_speed_ms"):
         assert key in data
     assert data["method"] == "nonlinear" and data["search"] == search
-    assert data["critical_speed_kmh"] == pytest.approx(3.6 * data["critical_speed_ms"])
+    assert data["critical_speed_kmh"] == pytest.approx(KMH * data["critical_speed_ms"])
     assert data["critical_speed_ms"] < data["linear_critical_speed_ms"]
     assert data["settings"]["perturbation"]["amplitude_m"] == pytest.approx(0.012)
     assert data["settings"]["flange_clearance_m"] == pytest.approx(0.010)

@@ -7,6 +7,7 @@ import pytest
 from railstab.analysis.nonlinear.irregular import run_on_track
 from railstab.analysis.quasilinear.random import random_response
 from railstab.track import TrackIrregularity
+from railstab.units import KMH
 from railstab.vehicle.load import load
 from railstab.vehicle.wheel_rail import gaussian_slopes
 
@@ -33,7 +34,7 @@ def test_rms_matches_time_integration_on_conical_wheels(speed_kmh):
     # 2 km realisations (ERRI B176 low) must agree within their sampling error (3 records of
     # ~200 wavelengths: a few per cent)
     model = load("bogie6")
-    v = speed_kmh / 3.6
+    v = speed_kmh / KMH
     predicted = random_response(model, v, "erri-low")
     assert predicted.converged
     ys, fs = [], []

@@ -15,6 +15,7 @@ import pytest
 
 import railstab
 from railstab.records import json_ready, to_json
+from railstab.units import KMH
 
 
 def strict_json(text: str):
@@ -42,7 +43,7 @@ def test_v_max_bounds_the_linear_and_quasilinear_searches(cli):
         assert code == 0, err
         data = strict_json(out)
         assert data["critical_speed_ms"] is None, method
-        assert data["settings"]["v_max_ms"] == pytest.approx(150 / 3.6), method
+        assert data["settings"]["v_max_ms"] == pytest.approx(150 / KMH), method
 
 
 @pytest.mark.parametrize("search", ["bisection", "ramp"])
@@ -52,7 +53,7 @@ def test_v_max_bounds_the_nonlinear_searches(cli, search):
     assert code == 0, err
     data = strict_json(out)
     speeds = [r["speed_ms"] for r in data["runs"]]
-    assert speeds and max(speeds) <= 150 / 3.6 + 1e-9
+    assert speeds and max(speeds) <= 150 / KMH + 1e-9
     # below the linear critical speed of 224.8 km/h nothing hunts from the default start
     assert data["critical_speed_ms"] is None
     assert "41.67" in data["message"]

@@ -19,6 +19,7 @@ from railstab.analysis.quasilinear import (
 )
 from railstab.analysis.results import CriticalSpeedResult
 from railstab.numerics.executors import SerialExecutor
+from railstab.units import KMH
 from railstab.vehicle.load import load
 
 COMMON = ["method", "definition", "critical_speed_ms", "critical_speed_kmh", "frequency_hz",
@@ -51,7 +52,7 @@ def test_one_shape(results, name):
     d = json.loads(json.dumps(r.to_dict(), default=str))
     assert list(d)[:len(COMMON)] == COMMON
     assert r.converged and r.critical_speed_ms is not None
-    assert d["critical_speed_kmh"] == pytest.approx(3.6 * d["critical_speed_ms"], rel=1e-12)
+    assert d["critical_speed_kmh"] == pytest.approx(KMH * d["critical_speed_ms"], rel=1e-12)
     assert d["frequency_hz"] > 0.0 and d["mode"]["frequency_hz"] > 0.0
     assert len(d["definition"].split()) >= 8  # a sentence, not a label
     # SI suffixes: no bare amplitude or fold_speed keys

@@ -5,6 +5,7 @@ import json
 import pytest
 
 import railstab
+from railstab.units import KMH
 
 
 def test_show_yaml_round_trip(cli, tmp_path):
@@ -24,7 +25,7 @@ def test_critical_linear_json_keys(cli):
                 "settings", "converged"):
         assert key in data
     assert data["method"] == "linear"
-    assert data["critical_speed_kmh"] == pytest.approx(3.6 * data["critical_speed_ms"])
+    assert data["critical_speed_kmh"] == pytest.approx(KMH * data["critical_speed_ms"])
 
 
 def test_eigen_writes_csv_and_png(cli, tmp_path):
@@ -69,7 +70,7 @@ def test_v_max_reaches_every_method(cli, method, extra, key):
     assert code == 0
     data = json.loads(out)
     assert data["method"] == method and data["critical_speed_ms"] is None
-    assert data["settings"][key] == pytest.approx(150.0 / 3.6)
+    assert data["settings"][key] == pytest.approx(150.0 / KMH)
 
 
 def test_set_takes_the_patterns_of_param(cli):

@@ -90,16 +90,9 @@ MAX_SPIN = 1.0e6
 #: the study's number of points
 MAX_WORKERS_PER_CORE = 4
 
-#: highest speed a search may reach [m/s] (``--v-max``): 3,600 km/h, six times the fastest train
+#: highest speed a search may reach [m/s] (``--v-max``, checked by
+#: :func:`railstab.io.units.check_speed`): 3,600 km/h, six times the fastest train
 MAX_SPEED = 1000.0
 #: highest excitation frequency of an element loop [Hz] (``element-loop --frequency``);
 #: vehicle dynamics lies below about 100 Hz
 MAX_LOOP_FREQUENCY = 1.0e4
-
-
-def check_speed(name: str, speed: float) -> float:
-    """Return ``speed`` [m/s]; raise ``ValueError`` naming ``name`` above :data:`MAX_SPEED`."""
-    if not speed <= MAX_SPEED:
-        raise ValueError(f"{name}: {speed * 3.6:.6g} km/h is more than the limit of "
-                         f"{MAX_SPEED * 3.6:,.0f} km/h ({MAX_SPEED:,.0f} m/s)")
-    return speed

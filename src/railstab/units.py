@@ -11,10 +11,14 @@ from __future__ import annotations
 
 import math
 
+#: km/h per m/s, the one factor of speeds in km/h (railway practice) at the I/O boundary:
+#: ``v_kmh = v_ms * KMH``, ``v_ms = v_kmh / KMH``
+KMH = 3.6
+
 #: lengths [m]
 LENGTH_UNITS = {"m": 1.0, "mm": 1e-3, "cm": 1e-2, "um": 1e-6, "µm": 1e-6}
 #: speeds [m/s]
-SPEED_UNITS = {"m/s": 1.0, "km/h": 1.0 / 3.6, "kmh": 1.0 / 3.6}
+SPEED_UNITS = {"m/s": 1.0, "km/h": 1.0 / KMH, "kmh": 1.0 / KMH}
 #: forces [N]
 FORCE_UNITS = {"N": 1.0, "kN": 1e3, "MN": 1e6}
 #: times [s]

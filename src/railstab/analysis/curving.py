@@ -33,6 +33,7 @@ from typing import Any
 import numpy as np
 
 from ..track.curve import Curve, steady
+from ..units import KMH
 from ..vehicle.model import VehicleModel
 from ..vehicle.rhs import rhs_parameters, vehicle_rhs
 from ..vehicle.wheel_forces import add_flange_force, wheel_forces
@@ -150,7 +151,7 @@ class CurvingResult:
 
     def to_dict(self) -> dict[str, Any]:
         return {"model": self.model.name, "speed_ms": self.speed,
-                "speed_kmh": self.speed * 3.6, "curve": self.curve.to_dict(),
+                "speed_kmh": self.speed * KMH, "curve": self.curve.to_dict(),
                 "unbalanced_acceleration_ms2": self.unbalanced_acceleration,
                 "cant_deficiency_mm": self.cant_deficiency * 1e3,
                 "wheelset_offsets_m": [float(v) for v in self.wheelset_offsets],

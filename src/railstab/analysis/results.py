@@ -16,9 +16,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from ..records import finite_or_none
-
-#: km/h per m/s
-KMH = 3.6
+from ..units import KMH
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -87,4 +85,4 @@ def error_pct(value: float | None, reference: float | None) -> float | None:
 
 def kmh_or_none(speed: float | None) -> float | None:
     """A speed [m/s] in km/h, None for None."""
-    return None if speed is None else speed * 3.6
+    return None if speed is None else speed * KMH

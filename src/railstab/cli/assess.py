@@ -11,10 +11,10 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
-from .. import limits
-from ..io.units import SPEED_UNITS, parse_list, parse_quantity
+from ..io.units import KMH, check_speed, parse_quantity, parse_speed, parse_speeds
 from .app import app
 from .common import (
+    SPEED_HELP,
     CantOpt,
     ClearanceOpt,
     JsonOpt,
@@ -58,10 +58,10 @@ def _worst(records: list[dict[str, Any]]) -> dict[str, dict[str, Any]]:
 def assess(
     model: ModelArg,
     speed: Annotated[str | None, typer.Option(
-        help="Running speed, km/h unless a unit is given (e.g. 250km/h).")] = None,
+        help=f"Running speed. {SPEED_HELP}")] = None,
     speeds: Annotated[str | None, typer.Option(
-        help="A speed sweep instead of --speed: START:STOP:STEP or a list, km/h unless a unit "
-             "is given; gives the speed at which each criterion is first exceeded.")] = None,
+        help="A speed sweep instead of --speed: START:STOP:STEP or a list; gives the speed at "
+             f"which each criterion is first exceeded. {SPEED_HELP}")] = None,
     spectrum: Annotated[str, typer.Option(
         help="Track irregularity spectrum: erri-low, erri-high, fra-1 ... fra-6.")]
     = "erri-high",
@@ -107,14 +107,15 @@ def assess(
     if run_length < 100.0:
         raise ValueError(f"--length: must be at least 100 m (one EN 14363 window), got "
                          f"{length!r}")
+    option, text = ("--speed", speed) if speed is not None else ("--speeds", speeds)
     if speed is not None:
-        values = np.array([parse_quantity("--speed", speed, SPEED_UNITS, "km/h")])
+        values = np.array([parse_speed("--speed", speed)])
     else:
-        values = parse_list("--speeds", speeds, SPEED_UNITS, "km/h")
+        values = parse_speeds("--speeds", speeds)
     for v in values:
-        limits.check_speed("--speed" if speed is not None else "--speeds", float(v))
+        check_speed(option, float(v))
         if v <= 0.0:
-            raise ValueError(f"--speed: must be > 0, got {v!r} m/s")
+            raise ValueError(f"{option}: must be > 0, got {text!r}")
     vehicle = load_model(model, set_, clearance, curves=True)
     curve = curve_option(radius, cant, vehicle.params)
     seed_list = list(range(1, seeds + 1))
@@ -123,7 +124,7 @@ def assess(
         task = progress.add_task("assess", total=len(values) * seeds, last="")
 
         def tick(rec: dict[str, Any]) -> None:
-            progress.update(task, advance=1, last=f"{rec['speed_ms'] * 3.6:.0f} km/h seed "
+            progress.update(task, advance=1, last=f"{rec['speed_ms'] * KMH:.0f} km/h seed "
                                                   f"{rec['seed']}")
 
         if speed is not None:
@@ -147,7 +148,7 @@ def assess(
         from ..plots.assessment import plot_seeds_sum_y
         from ..plots.figure import save_figure
 
-        save_figure(plot_seeds_sum_y(records, f"{vehicle.name} at {values[0] * 3.6:.0f} km/h, "
+        save_figure(plot_seeds_sum_y(records, f"{vehicle.name} at {values[0] * KMH:.0f} km/h, "
                                               f"{spectrum}, {seeds} seeds"), plot)
     verdict = "fail" if failed_runs or any(w["failed_seeds"] for w in worst.values()) \
         else "pass"
@@ -157,7 +158,7 @@ def assess(
                    "criteria": worst, "failed_runs": failed_runs})
         return
     console = Console()
-    console.print(f"{vehicle.name} at {values[0] * 3.6:.1f} km/h on {spectrum}, {seeds} seeds "
+    console.print(f"{vehicle.name} at {values[0] * KMH:.1f} km/h on {spectrum}, {seeds} seeds "
                   f"x {run_length:g} m: {verdict.upper()}")
     table = Table("criterion", "limit", "largest", "ratio", "failing seeds", "worst channel")
     for w in worst.values():
@@ -205,20 +206,20 @@ def _sweep_report(vehicle, values, records, curve, plot, json_, nonlinear, first
                    "largest_ratio": ratios})
         return
     console = Console()
-    table = Table("criterion", "first exceeded [km/h]", *[f"{v * 3.6:.0f}" for v in values])
+    table = Table("criterion", "first exceeded [km/h]", *[f"{v * KMH:.0f}" for v in values])
     for name, row in ratios.items():
         v = first.get(name)
-        table.add_row(name, "-" if v is None else f"{v * 3.6:.1f}", *[f"{r:.2f}" for r in row])
+        table.add_row(name, "-" if v is None else f"{v * KMH:.1f}", *[f"{r:.2f}" for r in row])
     console.print(table)
     console.print("ideal track: " + ", ".join(
-        f"{k} {'-' if v is None else f'{v * 3.6:.1f} km/h'}" for k, v in refs.items()))
+        f"{k} {'-' if v is None else f'{v * KMH:.1f} km/h'}" for k, v in refs.items()))
 
 
 @app.command("random-response")
 def random_response_command(
     model: ModelArg,
     speeds: Annotated[str, typer.Option(
-        help="Speeds START:STOP:STEP or a list, km/h unless a unit is given.")],
+        help=f"Speeds START:STOP:STEP or a list. {SPEED_HELP}")],
     spectrum: Annotated[str, typer.Option(
         help="Track irregularity spectrum: erri-low, erri-high, fra-1 ... fra-6.")]
     = "erri-high",
@@ -235,11 +236,11 @@ def random_response_command(
     if spectrum not in spectrum_names():
         raise ValueError(f"--spectrum: must be one of {', '.join(spectrum_names())}; got "
                          f"{spectrum!r}")
-    values = parse_list("--speeds", speeds, SPEED_UNITS, "km/h")
+    values = parse_speeds("--speeds", speeds)
     for v in values:
-        limits.check_speed("--speeds", float(v))
+        check_speed("--speeds", float(v))
         if v <= 0.0:
-            raise ValueError(f"--speeds: must be > 0, got {v!r} m/s")
+            raise ValueError(f"--speeds: must be > 0, got {speeds!r}")
     vehicle = load_model(model, set_, clearance)
     results = [random_response(vehicle, float(v), spectrum) for v in values]
     if json_:
@@ -250,7 +251,7 @@ def random_response_command(
     table = Table("km/h", *[f"σy {n} [mm]" for n in names], *[f"σΣY {n} [kN]" for n in names],
                   "status")
     for r in results:
-        table.add_row(f"{r.speed * 3.6:.1f}",
+        table.add_row(f"{r.speed * KMH:.1f}",
                       *[f"{y * 1e3:.3f}" if y == y else "-" for y in r.sigma_y],
                       *[f"{f * 1e-3:.2f}" if f == f else "-" for f in r.sigma_sum_y],
                       r.message)

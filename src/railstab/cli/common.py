@@ -7,7 +7,7 @@ from typing import Annotated, Any
 import numpy as np
 import typer
 
-from ..io.units import parse_length, parse_lengths
+from ..io.units import SPEED_RULE, parse_length, parse_lengths
 from ..records import to_json
 from ..vehicle.builtin import builtin_names
 
@@ -21,6 +21,9 @@ ClearanceOpt = Annotated[str | None, typer.Option(
     help="Flange clearance of conical wheels, with its unit, e.g. 5mm (sets "
          "contact.flange_clearance; refused on real profiles, where it does nothing).")]
 JsonOpt = Annotated[bool, typer.Option("--json", help="Print the result as JSON.")]
+#: the words that end the help of every speed option of every command (one rule, parsed by
+#: :func:`railstab.io.units.parse_speed` / :func:`~railstab.io.units.parse_speeds`)
+SPEED_HELP = f"{SPEED_RULE[0].upper()}{SPEED_RULE[1:]}."
 
 
 def overrides(sets: list[str] | None, clearance: str | None) -> list[str]:

@@ -19,13 +19,13 @@ from ..io.units import (
     CURVATURE_UNITS,
     FORCE_UNITS,
     PRESSURE_UNITS,
-    SPEED_UNITS,
     parse_length,
     parse_quantity,
+    parse_speed,
 )
 from ..records import to_json, write_csv
 from .app import app
-from .common import only_with
+from .common import SPEED_HELP, only_with
 from .outputs import CSV, FIGURE, check_outputs
 
 _LAWS = ("linear", "fastsim", "she", "polach")
@@ -67,7 +67,7 @@ FAOpt = Annotated[float | None, typer.Option(
 FBOpt = Annotated[str | None, typer.Option(
     "--friction-b", help="Polach falling friction: B [s/m], e.g. 0.6.")]
 SpeedOpt = Annotated[str | None, typer.Option(
-    "--speed", help="Polach falling friction: rolling speed, e.g. 100km/h.")]
+    "--speed", help=f"Polach falling friction: rolling speed. {SPEED_HELP}")]
 
 
 def _radius_curvature(name: str, text: str) -> float:
@@ -190,7 +190,7 @@ def _law_options(law: str, nx: int | None, ny: int | None, bound: str | None,
     if friction_b is not None:
         given["friction_B"] = parse_quantity("--friction-b", friction_b, {"s/m": 1.0}, "s/m")
     if speed is not None:
-        given["speed"] = parse_quantity("--speed", speed, SPEED_UNITS, "m/s")
+        given["speed"] = parse_speed("--speed", speed)
     opts = {k: v for k, v in given.items() if v is not None}
     from ..contact.laws import law_options
 

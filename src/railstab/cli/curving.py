@@ -9,10 +9,11 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
-from ..io.units import SPEED_UNITS, parse_quantity
+from ..io.units import KMH, parse_speed
 from ..records import write_csv
 from .app import app
 from .common import (
+    SPEED_HELP,
     CantOpt,
     ClearanceOpt,
     JsonOpt,
@@ -52,8 +53,7 @@ def curving(
     model: ModelArg,
     radius: Annotated[str, typer.Option(
         help="Curve radius with its unit, e.g. 1600m (> 0 turns left, < 0 right).")],
-    speed: Annotated[str, typer.Option(help="Running speed, m/s unless a unit is given "
-                                            "(e.g. 50 or 180km/h).")],
+    speed: Annotated[str, typer.Option(help=f"Running speed. {SPEED_HELP}")],
     cant: CantOpt = None,
     plot: Annotated[Path | None, typer.Option(
         help="PNG or SVG: the wheelsets on their profiles' rolling-radius difference and the "
@@ -70,7 +70,7 @@ def curving(
     from ..analysis.curving import curving_equilibrium
 
     check_outputs(("-o/--output", output, CSV), ("--plot", plot, FIGURE))
-    v = parse_quantity("--speed", speed, SPEED_UNITS, "m/s")
+    v = parse_speed("--speed", speed)
     if v <= 0.0:
         raise ValueError(f"--speed: must be > 0, got {speed!r}")
     vehicle = load_model(model, set_, clearance, curves=True)
@@ -90,7 +90,7 @@ def curving(
         echo_json(result.to_dict())
         return
     console = Console()
-    console.print(f"{vehicle.name} at {v:.4g} m/s = {v * 3.6:.1f} km/h in R = "
+    console.print(f"{vehicle.name} at {v:.4g} m/s = {v * KMH:.1f} km/h in R = "
                   f"{curve.radius:.6g} m, cant {curve.cant_height * 1e3:.1f} mm: cant "
                   f"deficiency {result.cant_deficiency * 1e3:.1f} mm "
                   f"({result.unbalanced_acceleration:.3f} m/s²); {result.message}")

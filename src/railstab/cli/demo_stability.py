@@ -17,6 +17,8 @@ from rich.console import Console
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 from rich.table import Table
 
+from ..units import KMH
+
 CLEARANCES_MM = (0.5, 1.0, 2.0, 4.0, 6.0, 8.0, 10.0, 20.0)
 COACH_AMPLITUDES_MM = tuple(np.round(np.concatenate(
     [np.arange(0.1, 1.0, 0.1), np.arange(1.0, 6.01, 0.5)]), 3))
@@ -77,7 +79,7 @@ def stability_demo(output_dir: Path, console: Console) -> dict:
         t_nl = time.perf_counter() - t1
         bar.advance(task)
         bar.update(task, description="coach: nonlinear bifurcation diagram")
-        diagram = bifurcation(coach, np.array(COACH_SPEEDS_KMH) / 3.6, executor=executor)
+        diagram = bifurcation(coach, np.array(COACH_SPEEDS_KMH) / KMH, executor=executor)
         bar.advance(task)
 
     print_comparison(rows, "bogie6: critical speed [km/h] vs flange clearance "
@@ -101,7 +103,7 @@ def stability_demo(output_dir: Path, console: Console) -> dict:
         table.add_column(col)
 
     def kmh(v):
-        return "-" if v is None else f"{v * 3.6:.1f}"
+        return "-" if v is None else f"{v * KMH:.1f}"
 
     how = ("Taylor face at y = 0" if lin.settings["geometry_linearisation"] == "derivative"
            else "geometry by its first harmonic")
@@ -112,7 +114,7 @@ def stability_demo(output_dir: Path, console: Console) -> dict:
                   "<0.01")
     table.add_row("nonlinear", kmh(nl.critical_speed_ms),
                   f"bisection, {len(nl.runs)} runs from the hunting mode at 5 mm, "
-                  f"± {nl.tolerance_ms * 3.6:.1f} km/h", f"{t_nl:.1f}")
+                  f"± {nl.tolerance_ms * KMH:.1f} km/h", f"{t_nl:.1f}")
     what = ("fold of the branch" if ql.branch_kind == "subcritical"
             else "supercritical branch: speed at the hunting threshold")
     table.add_row("quasilinear", kmh(ql.critical_speed_ms),
@@ -129,7 +131,7 @@ def stability_demo(output_dir: Path, console: Console) -> dict:
     summary["coach"] = {
         "linear": lin.to_dict(), "linear_harmonic_3mm": lin3.to_dict(),
         "nonlinear_kmh": nl.critical_speed_kmh,
-        "nonlinear_tolerance_kmh": nl.tolerance_ms * 3.6,
+        "nonlinear_tolerance_kmh": nl.tolerance_ms * KMH,
         "quasilinear": ql.to_dict(),
         "quasilinear_kmh": ql.critical_speed_kmh,
         "quasilinear_amplitude_mm": None if ql.amplitude_m is None else ql.amplitude_m * 1e3,

@@ -16,10 +16,11 @@ from rich.console import Console
 from rich.table import Table
 
 from .. import limits
-from ..io.units import SPEED_UNITS, TIME_UNITS, parse_length, parse_list, parse_quantity
+from ..io.units import KMH, TIME_UNITS, parse_length, parse_quantity, parse_speed, parse_speeds
 from ..records import write_csv
 from .app import app
 from .common import (
+    SPEED_HELP,
     CantOpt,
     ClearanceOpt,
     JsonOpt,
@@ -98,8 +99,7 @@ def _bar(progress, task):
 @app.command()
 def simulate(
     model: ModelArg,
-    speed: Annotated[str, typer.Option(help="Running speed, m/s unless a unit is given "
-                                            "(e.g. 50 or 180km/h).")],
+    speed: Annotated[str, typer.Option(help=f"Running speed. {SPEED_HELP}")],
     time: TimeOpt = None,
     perturbation: PerturbationOpt = None,
     shape: ShapeOpt = None,
@@ -144,7 +144,7 @@ def simulate(
     from ..analysis.nonlinear.simulation import check_history
 
     check_outputs(("-o/--output", output, CSV), ("--plot", plot, FIGURE))
-    v = parse_quantity("--speed", speed, SPEED_UNITS, "m/s")
+    v = parse_speed("--speed", speed)
     if v <= 0.0:
         raise ValueError(f"--speed: must be > 0, got {speed!r}")
     if track is not None and spectrum is not None:
@@ -227,13 +227,13 @@ def simulate(
 
         y_rel = sim.wheelset_lateral() - sim.rail_shift()
         worst = int(np.argmax(y_rel.std(axis=0)))
-        typer.echo(f"{vehicle.name} at {v:.4g} m/s = {v * 3.6:.1f} km/h for {duration:g} s on "
+        typer.echo(f"{vehicle.name} at {v:.4g} m/s = {v * KMH:.1f} km/h for {duration:g} s on "
                    f"irregular track: forced response, rms of y relative to the rails "
                    f"{y_rel[:, worst].std() * 1e3:.3g} mm (wheelset "
                    f"{vehicle.wheelsets[worst].name}; judge it by EN 14363 below or with "
                    f"railstab assess); integrator {sim.status}, {sim.n_rhs} rhs calls")
     else:
-        typer.echo(f"{vehicle.name} at {v:.4g} m/s = {v * 3.6:.1f} km/h for {duration:g} s: "
+        typer.echo(f"{vehicle.name} at {v:.4g} m/s = {v * KMH:.1f} km/h for {duration:g} s: "
                    f"{c.kind}, amplitude {c.amplitude * 1e3:.3g} mm{freq} "
                    f"(wheelset {vehicle.wheelsets[c.channel].name}); integrator {sim.status}, "
                    f"{sim.n_rhs} rhs calls")
@@ -296,9 +296,9 @@ def bifurcation(
                                              "quasilinear (first-harmonic branch).")]
     = "nonlinear",
     speeds: Annotated[str | None, typer.Option(
-        help="nonlinear: speeds START:STOP:STEP or a list, m/s unless a unit is given "
-             "(default: 0.5 to 1.3 times the linear critical speed; at most "
-             f"{limits.MAX_BIFURCATION_SPEEDS:,}).")] = None,
+        help="nonlinear: speeds START:STOP:STEP or a list (default: 0.5 to 1.3 times the "
+             f"linear critical speed; at most {limits.MAX_BIFURCATION_SPEEDS:,}). "
+             f"{SPEED_HELP}")] = None,
     perturbation: PerturbationOpt = None,
     shape: ShapeOpt = None,
     small: Annotated[str | None, typer.Option(
@@ -335,7 +335,7 @@ def bifurcation(
     check_outputs(("-o/--output", output, CSV), ("--plot", plot, FIGURE))
     grid = None
     if speeds is not None:
-        grid = parse_list("--speeds", speeds, SPEED_UNITS, "m/s", limits.MAX_BIFURCATION_SPEEDS)
+        grid = parse_speeds("--speeds", speeds, limits.MAX_BIFURCATION_SPEEDS)
         if grid.min() <= 0.0:
             raise ValueError(f"--speeds: speeds must be > 0, got {speeds!r}")
     if not nonlinear:
@@ -389,7 +389,7 @@ def bifurcation(
     console.print(table)
     lin = diagram.linear_critical_speed_ms
     if lin:
-        console.print(f"linear critical speed: {lin:.2f} m/s = {lin * 3.6:.1f} km/h")
+        console.print(f"linear critical speed: {lin:.2f} m/s = {lin * KMH:.1f} km/h")
     if diagram.fold_speed_ms is not None:
         br = diagram.fold_bracket_ms
         console.print(f"lowest speed with a sustained cycle: {diagram.fold_speed_ms:.2f} m/s"
@@ -407,8 +407,8 @@ def clearance_sweep_cmd(
         help="The start of each search is the clearance plus this margin, with its unit, e.g. "
              "2mm (negative: inside the clearance).")] = "2mm",
     shape: Annotated[str, typer.Option(help="mode, uniform or both.")] = "mode",
-    tol: Annotated[str, typer.Option(help="Speed tolerance of each bisection (m/s unless a "
-                                          "unit is given).")] = "0.25",
+    tol: Annotated[str, typer.Option(help=f"Speed tolerance of each bisection. {SPEED_HELP}")]
+    = "0.25m/s",
     time: TimeOpt = None,
     plot: Annotated[Path | None, typer.Option(help="PNG or SVG of critical speed vs "
                                                    "clearance.")] = None,
@@ -426,7 +426,7 @@ def clearance_sweep_cmd(
     values = clearance_list(clearances)
     if shape not in ("mode", "uniform", "both"):
         raise ValueError(f"--shape: must be mode, uniform or both, got {shape!r}")
-    tol_ms = parse_quantity("--tol", tol, SPEED_UNITS, "m/s")
+    tol_ms = parse_speed("--tol", tol)
     if tol_ms <= 0.0:
         raise ValueError(f"--tol: must be > 0, got {tol!r}")
     duration = _time("--time", time or "30s")

@@ -9,6 +9,7 @@ from typing import Annotated, Any
 import typer
 
 from ..records import write_csv
+from ..units import KMH
 from .app import app
 from .common import JsonOpt, SetOpt, clearance_list, echo_json
 from .outputs import CSV, FIGURE, check_outputs
@@ -76,7 +77,7 @@ def write_figures(model: str, rows: list[dict[str, Any]], folder: Path,
         "figure6": pa.plot_iteration(
             list(point.history),
             f"{model}: quasilinear iteration at A = {point.amplitude * 1e3:g} mm, "
-            f"{point.speed * 3.6:.1f} km/h (Alonso & Giménez, fig. 6)"),
+            f"{point.speed * KMH:.1f} km/h (Alonso & Giménez, fig. 6)"),
     }
     return [save_figure(fig, folder / FIGURE_FILES[k]) for k, fig in figures.items()]
 

@@ -11,6 +11,7 @@ from rich.console import Console
 from .. import limits
 from ..io.units import parse_length, parse_lengths
 from ..records import write_csv
+from ..units import KMH
 from .common import echo_json
 from .progress import bar
 
@@ -56,7 +57,7 @@ def quasilinear_critical_cli(vehicle, amplitude_m: float | None, json_: bool,
 
         save_figure(plot_convergence(
             list(result.point.history), title=f"{vehicle.name}: quasilinear iteration at "
-            f"{result.point.speed * 3.6:.1f} km/h, A = {result.point.amplitude * 1e3:.3g} mm"),
+            f"{result.point.speed * KMH:.1f} km/h, A = {result.point.amplitude * 1e3:.3g} mm"),
             plot)
     if json_:
         echo_json(result.to_dict())
@@ -131,11 +132,11 @@ def quasilinear_bifurcation_cli(vehicle, amps: np.ndarray, plot: Path | None,
     console.print(table)
     if branch.fold_speed_ms is not None:
         console.print(f"fold (quasilinear nonlinear critical speed): "
-                      f"{branch.fold_speed_ms * 3.6:.1f} km/h at A = "
+                      f"{branch.fold_speed_ms * KMH:.1f} km/h at A = "
                       f"{branch.fold_amplitude_m * 1e3:.2f} mm")
     if refined is not None and refined.critical_speed_ms is not None:
         console.print(f"refined by short runs on the predicted cycles: "
-                      f"{refined.critical_speed_ms * 3.6:.1f} km/h")
+                      f"{refined.critical_speed_ms * KMH:.1f} km/h")
 
 
 def print_comparison(rows: list[dict], title: str) -> None:

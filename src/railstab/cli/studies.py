@@ -14,10 +14,10 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
-from .. import limits
-from ..io.units import SPEED_UNITS, TIME_UNITS, parse_length, parse_quantity
+from ..io.units import KMH, TIME_UNITS, check_speed, parse_length, parse_quantity, parse_speed
 from .app import app
 from .common import (
+    SPEED_HELP,
     ClearanceOpt,
     JsonOpt,
     ModelArg,
@@ -42,7 +42,7 @@ AmplitudesOpt = Annotated[str | None, typer.Option(
          "the end, e.g. 0.1:12:0.1mm (its lowest and highest value; default from the flange "
          "clearance or the contact geometry).")]
 VMaxOpt = Annotated[str | None, typer.Option(
-    "--v-max", help="Highest speed searched (km/h unless a unit is given; default 540km/h).")]
+    "--v-max", help=f"Highest speed searched (default 540km/h). {SPEED_HELP}")]
 ExecutorOpt = Annotated[str, typer.Option(
     help="Where the points run: local (process pool over the cores), serial, or "
          "dask://HOST:PORT (a Dask scheduler).")]
@@ -71,8 +71,7 @@ def _method_options(method: str, amplitude: str | None, amplitudes: str | None,
                              f"{method})")
         opts["amplitudes"] = tuple(branch_amplitudes(amplitudes))
     if v_max is not None:
-        opts["v_max"] = limits.check_speed("--v-max", parse_quantity("--v-max", v_max,
-                                                                     SPEED_UNITS, "km/h"))
+        opts["v_max"] = check_speed("--v-max", parse_speed("--v-max", v_max))
     return amp, opts
 
 
@@ -223,7 +222,7 @@ def sensitivity(
         return
     v0 = result.nominal_speed_ms
     table = Table(title=f"{result.model}: sensitivity of the {result.method.label()} critical "
-                        f"speed (V0 = {_fmt(None if v0 is None else v0 * 3.6)} km/h, "
+                        f"speed (V0 = {_fmt(None if v0 is None else v0 * KMH)} km/h, "
                         f"h = {h:g})")
     for col in ("rank", "parameter", "nominal", "S", "S+", "S-", "status"):
         table.add_column(col, overflow="fold")
@@ -313,8 +312,8 @@ def optimise(
                          strict=True):
         table.add_row(k, f"{lo:.4g}", f"{hi:.4g}", f"{result.best_x[k]:.4g}")
     console.print(table)
-    console.print(f"critical speed: nominal {_fmt(None if v0 is None else v0 * 3.6)} km/h, "
-                  f"best {_fmt(None if vb is None else vb * 3.6)} km/h")
+    console.print(f"critical speed: nominal {_fmt(None if v0 is None else v0 * KMH)} km/h, "
+                  f"best {_fmt(None if vb is None else vb * KMH)} km/h")
     if output is not None:
         console.print(f"written to {output}/: history.csv, result.json, best.yaml, "
                       "optimisation.png")

@@ -11,10 +11,11 @@ from rich.console import Console
 from rich.table import Table
 
 from .. import limits
-from ..io.units import SPEED_UNITS, parse_list
+from ..io.units import KMH, check_speed, parse_speed, parse_speeds
 from ..records import to_json, write_csv, write_text
 from .app import app
 from .common import (
+    SPEED_HELP,
     CantOpt,
     ClearanceOpt,
     JsonOpt,
@@ -72,8 +73,8 @@ def show(
 def eigen(
     model: ModelArg,
     speeds: Annotated[str, typer.Option(
-        help="Speeds START:STOP:STEP or a list, in km/h unless a unit is given (e.g. "
-             f"10:120:1m/s); at most {limits.MAX_EIGEN_SPEEDS:,} speeds.")]
+        help=f"Speeds START:STOP:STEP or a list (at most {limits.MAX_EIGEN_SPEEDS:,}). "
+             f"{SPEED_HELP}")]
     = "20:300:2km/h",
     plot: Annotated[Path | None, typer.Option(help="Write the root locus, damping and "
                                                    "frequency vs speed (PNG or SVG).")] = None,
@@ -87,7 +88,7 @@ def eigen(
     from ..analysis.linear import eigen_sweep
 
     check_outputs(("-o/--output", output, CSV), ("--plot", plot, FIGURE))
-    grid = parse_list("--speeds", speeds, SPEED_UNITS, "km/h", limits.MAX_EIGEN_SPEEDS)
+    grid = parse_speeds("--speeds", speeds, limits.MAX_EIGEN_SPEEDS)
     if grid.min() <= 0.0:
         raise ValueError(f"--speeds: speeds must be > 0, got {speeds!r}")
     vehicle = load_model(model, set_, clearance)
@@ -117,7 +118,7 @@ def eigen(
     modes = [j for j in range(len(sweep.labels)) if np.isfinite(zeta[:, j]).any()]
     for j in sorted(modes, key=lambda j: zeta[:, j].min())[:8]:
         k = int(zeta[:, j].argmin())
-        table.add_row(sweep.labels[j], f"{zeta[k, j]:.4f}", f"{sweep.speeds[k] * 3.6:.1f}",
+        table.add_row(sweep.labels[j], f"{zeta[k, j]:.4f}", f"{sweep.speeds[k] * KMH:.1f}",
                       f"{sweep.frequency_hz[k, j]:.3f}")
     Console().print(table)
 
@@ -137,9 +138,9 @@ def critical(
         help="nonlinear: initial amplitude in the hunting mode's shape, with its unit, e.g. "
              "5mm (> 0).")] = None,
     v_max: Annotated[str | None, typer.Option(
-        "--v-max", help="Highest speed searched, km/h unless a unit is given (default: "
-                        "linear and quasilinear 540 km/h = 150 m/s; nonlinear 1.25 times the "
-                        "linear critical speed).")] = None,
+        "--v-max", help="Highest speed searched (default: linear and quasilinear 540km/h = "
+                        "150m/s; nonlinear 1.25 times the linear critical speed). "
+                        f"{SPEED_HELP}")] = None,
     plot: Annotated[Path | None, typer.Option(
         help="quasilinear: write the convergence history (PNG or SVG).")] = None,
     radius: RadiusOpt = None,
@@ -150,8 +151,6 @@ def critical(
 ) -> None:
     """Critical speed of a model by the chosen method (the result says which definition)."""
     from ..analysis.linear.critical import V_MAX, V_MIN, critical_speed
-    from ..io.units import parse_quantity
-
     if method not in ("linear", "quasilinear", "nonlinear"):
         raise ValueError(f"--method: must be one of linear, quasilinear, nonlinear; "
                          f"got {method!r}")
@@ -164,10 +163,10 @@ def critical(
     check_outputs(("--plot", plot, FIGURE))
     v_hi = None
     if v_max is not None:
-        v_hi = limits.check_speed("--v-max", parse_quantity("--v-max", v_max, SPEED_UNITS,
-                                                            "km/h"))
+        v_hi = check_speed("--v-max", parse_speed("--v-max", v_max))
         if v_hi <= V_MIN:
-            raise ValueError(f"--v-max: must exceed {V_MIN:g} m/s, got {v_max!r}")
+            raise ValueError(f"--v-max: must exceed {V_MIN * KMH:g} km/h ({V_MIN:g} m/s), "
+                             f"got {v_max!r}")
     vehicle = load_model(model, set_, clearance, curves=True)
     curve = curve_option(radius, cant, vehicle.params)
     in_curve = curve is not None and not curve.is_straight

@@ -19,6 +19,7 @@ from ..units import (
     CURVATURE_UNITS,
     FORCE_UNITS,
     FREQUENCY_UNITS,
+    KMH,
     LENGTH_UNITS,
     PRESSURE_UNITS,
     SPEED_UNITS,
@@ -27,12 +28,19 @@ from ..units import (
 )
 
 __all__ = ["ANGLE_UNITS", "CREEPAGE_UNITS", "CURVATURE_UNITS", "FORCE_UNITS", "FREQUENCY_UNITS",
-           "LENGTH_UNITS", "PRESSURE_UNITS", "SPEED_UNITS", "TIME_UNITS", "UNIT_TABLES",
-           "parse_length", "parse_lengths", "parse_list", "parse_quantity"]
+           "KMH", "LENGTH_RULE", "LENGTH_UNITS", "PRESSURE_UNITS", "SPEED_RULE", "SPEED_UNITS",
+           "TIME_UNITS", "UNIT_TABLES", "check_speed", "parse_length", "parse_lengths",
+           "parse_list", "parse_quantity", "parse_speed", "parse_speeds"]
 
 #: the rule for lengths on the command line: the unit is required (``5mm``, ``0.46m``); a bare
 #: number is refused, except 0, which is 0 in any unit
 LENGTH_RULE = "lengths need a unit (mm, m, ...); a bare number is refused, except 0"
+#: the rule for speeds on the command line, the same for every speed option of every command
+#: (the words of their ``--help``): a bare number is km/h, the unit of railway practice, and
+#: a unit of :data:`SPEED_UNITS` may always be given
+SPEED_RULE = "a bare number is km/h; a unit may be given, e.g. 180km/h or 50m/s"
+#: the unit of a bare speed
+SPEED_DEFAULT_UNIT = "km/h"
 
 _NUMBER = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
 _QUANTITY = re.compile(rf"^\s*({_NUMBER})\s*([^\d\s:,][^\s:,]*)?\s*$")
@@ -84,6 +92,27 @@ def parse_lengths(name: str, text: str, max_values: int = limits.MAX_LIST_VALUES
     """Lengths [m] from a list or range with its unit (``"0.5,1,2mm"``, ``"1:8:0.5mm"``), at
     most ``max_values`` of them."""
     return parse_list(name, text, LENGTH_UNITS, None, max_values)
+
+
+def parse_speed(name: str, text: str) -> float:
+    """A speed [m/s] from text, km/h when bare (``"180"``, ``"180km/h"``, ``"50m/s"``):
+    :data:`SPEED_RULE`."""
+    return parse_quantity(name, text, SPEED_UNITS, SPEED_DEFAULT_UNIT)
+
+
+def parse_speeds(name: str, text: str, max_values: int = limits.MAX_LIST_VALUES) -> np.ndarray:
+    """Speeds [m/s] from a list or range, km/h when bare (``"100,200"``, ``"100:300:10"``,
+    ``"30:80:5m/s"``): :data:`SPEED_RULE`; at most ``max_values`` of them."""
+    return parse_list(name, text, SPEED_UNITS, SPEED_DEFAULT_UNIT, max_values)
+
+
+def check_speed(name: str, speed: float) -> float:
+    """Return ``speed`` [m/s]; raise ``ValueError`` naming ``name`` above
+    :data:`railstab.limits.MAX_SPEED` (the highest speed a search may reach)."""
+    if not speed <= limits.MAX_SPEED:
+        raise ValueError(f"{name}: {speed * KMH:.6g} km/h is more than the limit of "
+                         f"{limits.MAX_SPEED * KMH:,.0f} km/h ({limits.MAX_SPEED:,.0f} m/s)")
+    return speed
 
 
 def parse_list(name: str, text: str, units: dict[str, float], default_unit: str | None,

@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 from matplotlib.figure import Figure
 
+from ..units import KMH
 from .figure import label_axes, subplots
 from .quasilinear import plot_convergence
 
@@ -75,7 +76,7 @@ def plot_cycle_forces(data: dict[str, Any], title: str = "") -> Figure:
         ax.axhline(s * data["mu_n"] / 1e3, color="0.5", lw=0.8, ls=":")
     label_axes(ax, "longitudinal creepage ξ [%]", "longitudinal creep force Fx [kN]",
                title or (f"one hunting cycle, C = {data['clearance_m'] * 1e3:g} mm, "
-                         f"{data['speed_ms'] * 3.6:.1f} km/h, front wheelset, left wheel"))
+                         f"{data['speed_ms'] * KMH:.1f} km/h, front wheelset, left wheel"))
     return fig
 
 

@@ -7,6 +7,7 @@ from typing import Any
 import numpy as np
 from matplotlib.figure import Figure
 
+from ..units import KMH
 from .figure import label_axes, subplots
 
 
@@ -36,15 +37,15 @@ def plot_speed_sweep(speeds: np.ndarray, ratios: dict[str, np.ndarray],
     """The largest ratio to its limit over the seeds of every criterion vs speed, with the
     ideal-track critical speeds as vertical lines."""
     fig, ax = subplots(1, 1, figsize=(8.5, 4.2), layout="tight")
-    kmh = np.asarray(speeds) * 3.6
+    kmh = np.asarray(speeds) * KMH
     for name, r in ratios.items():
         ax.plot(kmh, r, "o-", ms=4, lw=1.2, label=name)
     ax.axhline(1.0, color="r", ls="--", lw=1.0, label="limit")
     styles = {"linear": ":", "quasilinear": "-.", "nonlinear": "--"}
     for method, v in references.items():
         if v:
-            ax.axvline(v * 3.6, color="0.3", ls=styles.get(method, ":"), lw=1.0,
-                       label=f"{method} critical speed {v * 3.6:.0f} km/h (ideal track)")
+            ax.axvline(v * KMH, color="0.3", ls=styles.get(method, ":"), lw=1.0,
+                       label=f"{method} critical speed {v * KMH:.0f} km/h (ideal track)")
     label_axes(ax, "speed [km/h]", "largest ratio to the limit over the seeds [-]", title,
                legend_size=7)
     return fig

@@ -6,6 +6,7 @@ from __future__ import annotations
 import numpy as np
 from matplotlib.figure import Figure
 
+from ..units import KMH
 from ..vehicle.wheel_rail import R_L, R_R
 from .figure import label_axes, subplots
 
@@ -56,6 +57,6 @@ def plot_curving(result, title: str = "") -> Figure:
                "plan view (relative to the track under each body)")
     curve = result.curve
     fig.suptitle(title or f"{model.name}: R = {curve.radius:.6g} m, cant "
-                 f"{curve.cant_height * _MM:.0f} mm, {result.speed * 3.6:.1f} km/h, cant "
+                 f"{curve.cant_height * _MM:.0f} mm, {result.speed * KMH:.1f} km/h, cant "
                  f"deficiency {result.cant_deficiency * _MM:.0f} mm")
     return fig

@@ -7,6 +7,7 @@ import matplotlib
 import numpy as np
 from matplotlib.figure import Figure
 
+from ..units import KMH
 from .figure import subplots
 
 
@@ -14,7 +15,7 @@ def plot_eigen_sweep(sweep, title: str = "", max_frequency_hz: float = 30.0,
                      critical_speed_ms: float | None = None) -> Figure:
     """Root locus, damping ratio and frequency vs speed of an ``EigenSweep``."""
     fig, axes = subplots(1, 3, figsize=(15, 4.8), dpi=130)
-    v_kmh = sweep.speeds * 3.6
+    v_kmh = sweep.speeds * KMH
     zeta, freq = sweep.damping_ratio, sweep.frequency_hz
     show = [j for j in range(len(sweep.labels))
             if freq[:, j].max() <= max_frequency_hz and freq[:, j].max() > 0.05]
@@ -47,7 +48,7 @@ def plot_eigen_sweep(sweep, title: str = "", max_frequency_hz: float = 30.0,
     axes[2].set_title("frequency vs speed")
     if critical_speed_ms is not None:
         for ax in axes[1:]:
-            ax.axvline(critical_speed_ms * 3.6, color="r", ls="--", lw=1)
+            ax.axvline(critical_speed_ms * KMH, color="r", ls="--", lw=1)
     for ax in axes:
         ax.grid(alpha=0.3)
     if title:

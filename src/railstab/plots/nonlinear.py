@@ -10,6 +10,7 @@ from typing import Any
 import numpy as np
 from matplotlib.figure import Figure
 
+from ..units import KMH
 from .figure import subplots
 
 
@@ -36,7 +37,7 @@ def plot_simulation(sim, title: str = "", sum_y: np.ndarray | None = None) -> Fi
     axes[2].set_xlabel("time [s]")
     axes[0].legend(fontsize=8, ncol=min(len(names), 4), loc="upper right")
     c = sim.classification
-    axes[0].set_title(f"{sim.speed:.4g} m/s = {sim.speed * 3.6:.1f} km/h: {c.kind}, "
+    axes[0].set_title(f"{sim.speed:.4g} m/s = {sim.speed * KMH:.1f} km/h: {c.kind}, "
                       f"amplitude {c.amplitude * 1e3:.3g} mm" + (
                           f", {c.frequency_hz:.3g} Hz" if np.isfinite(c.frequency_hz) else ""),
                       fontsize=10)
@@ -64,7 +65,7 @@ def plot_bifurcation(diagram, title: str = "",
         pts = sorted(diagram.branch(d), key=lambda p: p["speed_ms"])
         if not pts:
             continue
-        v = np.array([p["speed_ms"] for p in pts]) * 3.6
+        v = np.array([p["speed_ms"] for p in pts]) * KMH
         a = np.array([(p["amplitude_m"] or 0.0) if p["kind"] != "decaying" else 0.0
                       for p in pts]) * 1e3
         left = np.array([p["status"] != "OK" for p in pts])
@@ -83,13 +84,13 @@ def plot_bifurcation(diagram, title: str = "",
         ax.axhline(clearance * 1e3, color="k", ls=":", lw=0.8, label="flange clearance")
     for k, (label, v) in enumerate((critical or {}).items()):
         if v is not None:
-            ax.axvline(v * 3.6, color=f"C{k + 2}", ls="--", lw=1.0,
-                       label=f"{label}: {v * 3.6:.0f} km/h")
+            ax.axvline(v * KMH, color=f"C{k + 2}", ls="--", lw=1.0,
+                       label=f"{label}: {v * KMH:.0f} km/h")
     ax.set_xlabel("speed [km/h]")
     ax.set_ylabel("limit-cycle amplitude, wheelset lateral [mm]")
     ax.set_ylim(bottom=-0.3)
     ax.grid(alpha=0.3)
-    ratio = [(p["speed_ms"] * 3.6, p["en14363_ratio"]) for p in diagram.branch("down")
+    ratio = [(p["speed_ms"] * KMH, p["en14363_ratio"]) for p in diagram.branch("down")
              if p.get("en14363_ratio") is not None]
     if en14363 and ratio:
         ratio.sort()
@@ -112,13 +113,13 @@ def plot_clearance_sweep(rows: list[dict[str, Any]], title: str = "",
     ``ClearanceSweep``); ``extra`` adds more nonlinear series by label (e.g. another start)."""
     fig, ax = subplots(figsize=(7.5, 4.5), dpi=110, layout="tight")
     c = np.array([r["clearance_mm"] for r in rows])
-    lin = np.array([r["linear_critical_speed_ms"] or np.nan for r in rows]) * 3.6
+    lin = np.array([r["linear_critical_speed_ms"] or np.nan for r in rows]) * KMH
     ax.plot(c, lin, "k--", lw=1.2, label="linear (Taylor)")
     series = {"nonlinear, mode-shaped start": rows} | dict(extra or {})
     for k, (label, rr) in enumerate(series.items()):
         cc = np.array([r["clearance_mm"] for r in rr])
-        v = np.array([r["nonlinear_critical_speed_ms"] or np.nan for r in rr]) * 3.6
-        tol = np.array([r["tolerance_ms"] for r in rr]) * 3.6
+        v = np.array([r["nonlinear_critical_speed_ms"] or np.nan for r in rr]) * KMH
+        tol = np.array([r["tolerance_ms"] for r in rr]) * KMH
         ax.errorbar(cc, v, yerr=tol, fmt="o-" if k == 0 else "s--", color=f"C{k}",
                     ms=5 if k == 0 else 8, mfc=None if k == 0 else "none", capsize=3,
                     label=label)

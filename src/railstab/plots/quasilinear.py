@@ -8,9 +8,8 @@ from typing import Any
 import numpy as np
 from matplotlib.figure import Figure
 
+from ..units import KMH
 from .figure import label_axes, subplots
-
-KMH = 3.6
 
 
 def draw_branch(ax, branch, color: str = "C0", label: str = "quasilinear",

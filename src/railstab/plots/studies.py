@@ -12,6 +12,7 @@ from typing import Any
 import numpy as np
 from matplotlib.figure import Figure
 
+from ..units import KMH
 from .figure import subplots
 
 #: how each non-ok status is marked: (marker, colour, legend text)
@@ -67,7 +68,7 @@ def plot_sweep(result, title: str = "") -> Figure:
     ndim = len(result.axes)
     if ndim not in (1, 2):
         raise ValueError(f"--plot: draws 1-D and 2-D sweeps, this one has {ndim} parameters")
-    speed = result.grid("critical_speed_ms") * 3.6
+    speed = result.grid("critical_speed_ms") * KMH
     status = result.status_grid()
     ok = status == "ok"
     if ndim == 1:
@@ -146,7 +147,7 @@ def plot_sensitivity(result, top: int = 15, title: str = "") -> Figure:
     ax.grid(axis="x", alpha=0.3)
     v0 = result.nominal_speed_ms
     ax.set_title(title or f"{result.model}: {result.method.label()}, "
-                 f"V0 = {v0 * 3.6:.1f} km/h, step ±{result.step * 100:g} %" if v0 else
+                 f"V0 = {v0 * KMH:.1f} km/h, step ±{result.step * 100:g} %" if v0 else
                  title, fontsize=10)
     return fig
 
@@ -158,15 +159,15 @@ def plot_optimisation(result, title: str = "") -> Figure:
     fig, axes = subplots(1, 2, figsize=(13, 5), dpi=130, layout="constrained")
     ev = np.array([r["index"] for r in hist])
     v = np.array([np.nan if r.get("critical_speed_ms") is None or r["status"] != "ok"
-                  else r["critical_speed_ms"] * 3.6 for r in hist])
-    best = np.array([np.nan if r.get("best_so_far_ms") is None else r["best_so_far_ms"] * 3.6
+                  else r["critical_speed_ms"] * KMH for r in hist])
+    best = np.array([np.nan if r.get("best_so_far_ms") is None else r["best_so_far_ms"] * KMH
                      for r in hist])
     ax = axes[0]
     ax.plot(ev, v, ".", color="0.6", label="evaluations")
     ax.plot(ev, best, "-", color="C0", lw=2, label="best so far")
     v0 = result.nominal_speed_ms
     if v0 is not None:
-        ax.axhline(v0 * 3.6, color="k", ls="--", lw=1, label=f"nominal {v0 * 3.6:.1f} km/h")
+        ax.axhline(v0 * KMH, color="k", ls="--", lw=1, label=f"nominal {v0 * KMH:.1f} km/h")
     ax.set_xlabel("evaluation")
     ax.set_ylabel("critical speed [km/h]")
     ax.grid(alpha=0.3)
@@ -194,7 +195,7 @@ def plot_optimisation(result, title: str = "") -> Figure:
         fig.colorbar(sc, ax=ax, label="critical speed [km/h]")
     else:
         ax.plot(x0, v, ".", color="C0")
-        ax.plot(result.best_x[keys[0]] * fx, (result.best_speed_ms or np.nan) * 3.6, "*",
+        ax.plot(result.best_x[keys[0]] * fx, (result.best_speed_ms or np.nan) * KMH, "*",
                 color="C3", ms=16, label="best")
         ax.set_ylabel("critical speed [km/h]")
     ax.set_xlim(result.design.lower[0] * fx, result.design.upper[0] * fx)

@@ -14,11 +14,9 @@ from typing import Any
 import numpy as np
 from matplotlib.figure import Figure
 
+from ..units import KMH
 from .figure import label_axes, subplots
 from .quasilinear import draw_branch, finish_branch_axes
-
-KMH = 3.6
-
 
 
 def _closed(x: np.ndarray) -> np.ndarray:

@@ -11,6 +11,7 @@ import math
 import numpy as np
 from matplotlib.figure import Figure
 
+from ..units import KMH
 from .figure import subplots
 
 
@@ -69,6 +70,6 @@ def plot_stability_assessment(assessment, title: str = "") -> Figure:
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7, ncol=4, loc="upper right")
     axes[-1, 0].set_xlabel("distance [m] (window centre)")
-    fig.suptitle(title or f"running stability at {assessment.speed * 3.6:.1f} km/h: "
+    fig.suptitle(title or f"running stability at {assessment.speed * KMH:.1f} km/h: "
                  + ("pass" if assessment.passed else "FAIL"), fontsize=10)
     return fig

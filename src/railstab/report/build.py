@@ -28,6 +28,7 @@ import numpy as np
 from ..records import write_text
 from ..studies.journal import canonical_json, fingerprint
 from ..studies.keys import base_parameters
+from ..units import KMH
 from . import html as H
 
 Log = Callable[[str], None]
@@ -178,7 +179,7 @@ def _speed_row(name: str, definition: str, v: float | None, f: float | None, ok:
                message: str) -> list[Any]:
     status = H.Raw('<span class="ok">yes</span>' if ok else '<span class="bad">no</span>') \
         if ok is not None else "–"
-    return [name, definition, None if v is None else round(v * 3.6, 1),
+    return [name, definition, None if v is None else round(v * KMH, 1),
             None if v is None else round(v, 2), None if f is None else round(f, 3), status,
             message]
 
@@ -306,7 +307,7 @@ def draw(data: ReportData, directory: Path) -> dict[str, Path]:
     if point is not None and point.history:
         figures["convergence"] = plot_convergence(
             list(point.history),
-            title=f"{name}: quasilinear iteration at {point.speed * 3.6:.1f} km/h, "
+            title=f"{name}: quasilinear iteration at {point.speed * KMH:.1f} km/h, "
                   f"A = {point.amplitude * 1e3:.3g} mm")
     return {key: save_figure(fig, d / f"{key}.png") for key, fig in figures.items()}
 

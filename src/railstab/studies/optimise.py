@@ -37,6 +37,7 @@ import numpy as np
 from .. import limits
 from ..numerics.executors import describe, run_tasks, study_executor
 from ..records import write_csv, write_json, write_text
+from ..units import KMH
 from .journal import Journal, NullJournal, fingerprint
 from .keys import (
     Constraint,
@@ -188,7 +189,7 @@ class OptimisationResult:
                 "constraints": [c.to_dict() for c in self.constraints],
                 "best": {"values": self.best_x, "critical_speed_ms": self.best_speed_ms,
                          "critical_speed_kmh": None if self.best_speed_ms is None
-                         else self.best_speed_ms * 3.6,
+                         else self.best_speed_ms * KMH,
                          "frequency_hz": self.best_row.get("frequency_hz"),
                          "status": self.best_row.get("status"),
                          "message": self.best_row.get("message")},

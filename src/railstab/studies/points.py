@@ -32,10 +32,10 @@ import numpy as np
 
 from ..analysis.linear.critical import V_MAX, V_MIN
 from ..records import finite_or_none
+from ..units import KMH
 
 METHODS = ("linear", "quasilinear", "fold", "nonlinear")
 STATUSES = ("ok", "not_converged", "stable", "unstable", "error")
-KMH = 3.6
 #: speed range [m/s] of the linear and quasilinear searches unless given (those of the
 #: analysis functions)
 DEFAULT_V_MIN, DEFAULT_V_MAX = V_MIN, V_MAX

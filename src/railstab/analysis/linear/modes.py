@@ -24,9 +24,8 @@ from typing import Any
 import numpy as np
 
 from ..._checks import positive
+from ...units import KMH
 from ...vehicle.model import VehicleModel
-
-KMH = 3.6
 
 
 def state_matrix(model: VehicleModel, speed: float) -> np.ndarray:

@@ -36,6 +36,7 @@ from ... import limits
 from ..._checks import finite, non_negative, one_of, positive
 from ...numerics.integrate import IntegrationResult, integrate
 from ...track.curve import Curve
+from ...units import KMH
 from ...vehicle.irregularity import rail_shift
 from ...vehicle.model import VehicleModel
 from ...vehicle.rhs import (
@@ -63,7 +64,6 @@ from ..criterion import HuntingCriterion
 from .checks import check_run, check_step
 from .response import ResponseClassification
 
-KMH = 3.6
 #: largest wheelset lateral displacement the runs allow beyond the table edge [m]
 TABLE_MARGIN = 0.0
 #: the columns of :meth:`Simulation.rows` per wheelset (after the time ``t_s``)
