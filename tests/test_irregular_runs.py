@@ -98,7 +98,7 @@ def test_first_exceedance_over_a_sweep():
 def test_curving_cli_json_table_csv_and_plot(cli, tmp_path):
     png, table = tmp_path / "curve.png", tmp_path / "curve.csv"
     code, out, err = cli("curving", "bogie6", "--radius", "1600m", "--cant", "110mm",
-                         "--speed", "50", "--json", "--plot", str(png), "-o", str(table))
+                         "--speed", "180", "--json", "--plot", str(png), "-o", str(table))
     assert code == 0, err
     data = json.loads(out)
     offsets = data["wheelset_offsets_m"]
@@ -114,19 +114,19 @@ def test_curving_cli_json_table_csv_and_plot(cli, tmp_path):
 
 
 @pytest.mark.parametrize("args,message", [
-    (("curving", "bogie6", "--radius", "1600m", "--cant", "200mm", "--speed", "50"),
+    (("curving", "bogie6", "--radius", "1600m", "--cant", "200mm", "--speed", "180"),
      "--cant: 200 mm is above 180 mm"),
-    (("curving", "bogie6", "--radius", "0m", "--speed", "50"), "--radius"),
-    (("curving", "wickens", "--radius", "300m", "--speed", "50"), "below what 'wickens' can"),
+    (("curving", "bogie6", "--radius", "0m", "--speed", "180"), "--radius"),
+    (("curving", "wickens", "--radius", "300m", "--speed", "180"), "below what 'wickens' can"),
     (("critical", "bogie6", "--cant", "50mm"), "--cant: does nothing here"),
     (("critical", "bogie6", "--radius", "1600m", "--method", "quasilinear"),
      "not implemented yet"),
     (("assess", "coach", "--speed", "200", "--length", "-2km"), "--length"),
     (("assess", "coach", "--speed", "200", "--spectrum", "bumpy"), "--spectrum"),
     (("assess", "coach"), "--speed or --speeds"),
-    (("simulate", "coach", "--speed", "50", "--spectrum", "erri-high", "--track", "x.csv"),
+    (("simulate", "coach", "--speed", "180", "--spectrum", "erri-high", "--track", "x.csv"),
      "give one of them"),
-    (("simulate", "coach", "--speed", "50", "--seed", "3"), "--seed: does nothing here"),
+    (("simulate", "coach", "--speed", "180", "--seed", "3"), "--seed: does nothing here"),
 ])
 def test_bad_input_is_one_line_and_exit_2(cli, args, message):
     code, out, err = cli(*args)
@@ -138,7 +138,7 @@ def test_simulate_on_a_track_file_writes_the_assessment_quantities(cli, tmp_path
     track = tmp_path / "track.csv"
     TrackIrregularity.from_spectrum("erri-low", 200.0, 7).to_csv(track)
     out_csv = tmp_path / "run.csv"
-    code, out, err = cli("simulate", "bogie6", "--speed", "40", "--track", str(track),
+    code, out, err = cli("simulate", "bogie6", "--speed", "144", "--track", str(track),
                          "--time", "2s", "-o", str(out_csv))
     assert code == 0, err
     with out_csv.open() as fh:
@@ -147,7 +147,7 @@ def test_simulate_on_a_track_file_writes_the_assessment_quantities(cli, tmp_path
         assert key in rows[0]
     gappy = tmp_path / "gappy.csv"
     gappy.write_text("distance_m,alignment_mm\n0,0.1\n1,0.2\n50,0.3\n51,0.1\n52,0.0\n")
-    code, _, err = cli("simulate", "bogie6", "--speed", "40", "--track", str(gappy))
+    code, _, err = cli("simulate", "bogie6", "--speed", "144", "--track", str(gappy))
     assert code == 2 and "gap" in err.lower()
 
 

@@ -19,7 +19,7 @@ def test_simulate_writes_png_csv_and_json(cli, tmp_path):
     with table.open() as fh:
         rows = list(csv.DictReader(fh))
     assert len(rows) == 2001 and "ws2.sum_Y_N" in rows[0]
-    code, out, _ = cli("simulate", "bogie6", "--speed", "50", "--time", "5s",
+    code, out, _ = cli("simulate", "bogie6", "--speed", "180", "--time", "5s",
                        "--perturbation", "0mm", "--irregularity", "5mm", "--wavelength", "15m",
                        "--json")
     assert code == 0
@@ -60,7 +60,7 @@ def test_critical_nonlinear_text_and_perturbation(cli):
 def test_bifurcation_nonlinear_files(cli, tmp_path):
     png, table = tmp_path / "b.png", tmp_path / "b.csv"
     code, out, err = cli("bifurcation", "bogie6", "--clearance", "10mm", "--speeds",
-                         "50,58,66", "--time", "10s", "--plot", str(png), "-o", str(table))
+                         "50,58,66m/s", "--time", "10s", "--plot", str(png), "-o", str(table))
     assert code == 0, err
     assert "stable branches" in out and "lowest speed with a sustained cycle" in out
     assert png.stat().st_size > 10_000

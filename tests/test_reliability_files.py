@@ -149,11 +149,11 @@ def no_work(monkeypatch):
 @pytest.mark.parametrize(("args", "option"), [
     (["eigen", "bogie6", "-o", "{d}/k.csv", "--plot", "{d}/e.docx"], "--plot"),
     (["eigen", "bogie6", "-o", "{d}/k.txt"], "-o/--output"),
-    (["simulate", "bogie6", "--speed", "60", "-o", "{d}/k.csv", "--plot", "{d}/r.pdf"],
+    (["simulate", "bogie6", "--speed", "216", "-o", "{d}/k.csv", "--plot", "{d}/r.pdf"],
      "--plot"),
     (["contact-table", "S1002", "60E1", "-o", "{d}/k.csv", "--plot", "{d}/p.jpg"], "--plot"),
     (["contact-table", "S1002", "60E1", "-o", "{d}/missing/t.csv"], "-o/--output"),
-    (["simulate", "bogie6", "--speed", "60", "-o", "{d}/k.csv", "--plot", "{d}/k.csv"],
+    (["simulate", "bogie6", "--speed", "216", "-o", "{d}/k.csv", "--plot", "{d}/k.csv"],
      "--plot"),
     (["creep-curve", "-o", "{d}/c.png", "--csv", "{d}/c.json"], "--csv"),
     (["report", "bogie6", "-o", "{d}/r.pdf"], "-o/--output"),

@@ -68,8 +68,8 @@ LENGTH_OPTIONS = [
     ("critical", ["bogie6"], "--clearance"),
     ("critical", ["bogie6", "--method", "quasilinear"], "--amplitude"),
     ("critical", ["bogie6", "--method", "nonlinear"], "--perturbation"),
-    ("simulate", ["bogie6", "--speed", "50"], "--irregularity"),
-    ("simulate", ["bogie6", "--speed", "50", "--irregularity", "1mm"], "--wavelength"),
+    ("simulate", ["bogie6", "--speed", "180"], "--irregularity"),
+    ("simulate", ["bogie6", "--speed", "180", "--irregularity", "1mm"], "--wavelength"),
     ("bifurcation", ["bogie6"], "--small"), ("compare", ["bogie6"], "--clearances"),
     ("clearance-sweep", ["bogie6"], "--margin"),
     ("sweep", ["bogie6", "--param", "contact.friction=0.2:0.3:2"], "--amplitude"),
@@ -112,7 +112,7 @@ def test_progress_bars_show_on_a_terminal(cli, monkeypatch):
     monkeypatch.setattr(progress, "stderr_console",
                         lambda: Console(stderr=True, force_terminal=True, width=100))
     for args, label in ((["eigen", "bogie6", "--speeds", "100:300:5km/h"], "eigenvalues"),
-                        (["simulate", "bogie6", "--speed", "50", "--time", "5"], "simulate"),
+                        (["simulate", "bogie6", "--speed", "180", "--time", "5"], "simulate"),
                         (["bifurcation", "bogie6", "--method", "quasilinear", "--amplitudes",
                           "1:3:1mm"], "quasilinear branch")):
         code, out, err = cli(*args)

@@ -121,7 +121,7 @@ def test_an_interrupted_sweep_stops_its_pool_and_says_how_to_resume(tmp_path, si
 
 
 def test_ctrl_c_during_bifurcation_prints_no_worker_traceback(tmp_path):
-    proc = subprocess.Popen(command("bifurcation", "coach", "--speeds", "30:110:1", "--time",
+    proc = subprocess.Popen(command("bifurcation", "coach", "--speeds", "30:110:1m/s", "--time",
                                     "20s"), cwd=tmp_path, env=environment(),
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                             start_new_session=True)

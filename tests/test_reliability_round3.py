@@ -489,7 +489,7 @@ def test_options_meant_to_repeat_still_repeat(cli):
 
 def test_an_irregularity_too_short_to_be_seen_is_refused(cli):
     # 1e-6 m at 50 m/s passes in 2e-8 s: the integrator steps over it
-    code, _, err = cli("simulate", "bogie6", "--speed", "50", "--irregularity", "5mm",
+    code, _, err = cli("simulate", "bogie6", "--speed", "180", "--irregularity", "5mm",
                        "--wavelength", "1e-6m")
     assert code == 2
     line = one_error_line(err)

@@ -64,8 +64,8 @@ def test_v_max_bounds_the_nonlinear_searches(cli, search):
 @pytest.mark.parametrize("args", [
     ["critical", "bogie6", "--method", "nonlinear", "--perturbation", "0mm"],
     ["critical", "bogie6", "--method", "nonlinear", "--perturbation", "-1mm"],
-    ["bifurcation", "bogie6", "--perturbation", "0mm", "--speeds", "50,60"],
-    ["simulate", "bogie6", "--speed", "60", "--perturbation", "0mm"],
+    ["bifurcation", "bogie6", "--perturbation", "0mm", "--speeds", "180,216"],
+    ["simulate", "bogie6", "--speed", "216", "--perturbation", "0mm"],
 ])
 def test_a_zero_or_negative_perturbation_is_an_input_error(cli, args):
     code, _, err = cli(*args)
@@ -90,7 +90,7 @@ def test_the_searches_refuse_a_start_at_rest():
 
 
 def test_a_zero_displacement_with_a_start_velocity_is_a_start(cli):
-    code, out, err = cli("simulate", "bogie6", "--speed", "60", "--time", "2",
+    code, out, err = cli("simulate", "bogie6", "--speed", "216", "--time", "2",
                          "--perturbation", "0mm", "--velocity", "0.05", "--json")
     assert code == 0, err
     assert strict_json(out)["perturbation"]["velocity_ms"] == 0.05
@@ -99,7 +99,7 @@ def test_a_zero_displacement_with_a_start_velocity_is_a_start(cli):
 # ------------------------------------------------------------------ non-finite -> failed run
 
 def test_a_run_that_blows_up_is_a_failed_run_and_its_json_is_valid(cli):
-    code, out, err = cli("simulate", "bogie6", "--speed", "1e6", "--time", "2", "--json")
+    code, out, err = cli("simulate", "bogie6", "--speed", "1e6m/s", "--time", "2", "--json")
     assert code == 0, err
     data = strict_json(out)  # no NaN anywhere
     assert data["converged"] is False
@@ -109,7 +109,7 @@ def test_a_run_that_blows_up_is_a_failed_run_and_its_json_is_valid(cli):
 
 
 def test_a_run_that_blows_up_says_so_in_the_text_output(cli):
-    code, out, _ = cli("simulate", "bogie6", "--speed", "1e6", "--time", "2")
+    code, out, _ = cli("simulate", "bogie6", "--speed", "1e6m/s", "--time", "2")
     assert code == 0
     assert "FAILED RUN" in out
 
@@ -153,7 +153,7 @@ def test_replacing_a_section_is_refused_by_the_api():
 @pytest.mark.parametrize(("args", "option"), [
     (["critical", "coach", "--clearance", "5mm"], "--clearance"),
     (["eigen", "coach", "--clearance", "5mm", "--speeds", "100,200"], "--clearance"),
-    (["simulate", "coach", "--speed", "50", "--clearance", "5mm"], "--clearance"),
+    (["simulate", "coach", "--speed", "180", "--clearance", "5mm"], "--clearance"),
     (["sweep", "coach", "--param", "contact.friction=0.2:0.3:2", "--clearance", "5mm",
       "--executor", "serial"], "--clearance"),
     (["critical", "bogie6", "--method", "linear", "--amplitude", "3mm"], "--amplitude"),
@@ -167,7 +167,7 @@ def test_replacing_a_section_is_refused_by_the_api():
     (["bifurcation", "bogie6", "--method", "nonlinear", "--amplitudes", "1:3:1mm"],
      "--amplitudes"),
     (["bifurcation", "bogie6", "--method", "nonlinear", "--refine"], "--refine"),
-    (["simulate", "bogie6", "--speed", "50", "--wavelength", "30m"], "--wavelength"),
+    (["simulate", "bogie6", "--speed", "180", "--wavelength", "30m"], "--wavelength"),
     (["show", "bogie6", "-o", "b.yaml"], "-o/--output"),
     (["creep-curve", "--law", "she", "--bound", "elliptic"], "--bound"),
     (["creep-curve", "--max-spin", "3/m"], "--max-spin"),
