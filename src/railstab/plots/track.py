@@ -11,6 +11,7 @@ import math
 import numpy as np
 from matplotlib.figure import Figure
 
+from ..units import KMH
 from .figure import subplots
 
 
@@ -58,7 +59,7 @@ def plot_stability_assessment(assessment, title: str = "") -> Figure:
     for ax, r in zip(axes[:, 0], results, strict=True):
         draw_criterion(ax, r)
     axes[-1, 0].set_xlabel("distance [m] (window centre)")
-    fig.suptitle(title or f"running stability at {assessment.speed * 3.6:.1f} km/h: "
+    fig.suptitle(title or f"running stability at {assessment.speed * KMH:.1f} km/h: "
                  + ("pass" if assessment.passed else "FAIL"), fontsize=10)
     return fig
 
