@@ -16,6 +16,7 @@ import pytest
 from matplotlib.figure import Figure
 
 import railstab
+from railstab.units import KMH
 
 
 def _line(ax, label):
@@ -42,15 +43,15 @@ def test_linear_critical_speed_plot_is_its_root_locus(wickens):
     assert damping.get_xlabel() == freq.get_xlabel() == "speed [km/h]"
     # every mode line runs over the speeds asked for, in km/h
     for ln in damping.lines[:-2]:
-        np.testing.assert_allclose(ln.get_xdata(), speeds * 3.6)
+        np.testing.assert_allclose(ln.get_xdata(), speeds * KMH)
     # the dashed line is the critical speed, and the least damped mode's damping changes
     # sign there (Hopf point: zero damping), within the 5 m/s grid
-    v_crit = result.critical_speed_ms * 3.6
+    v_crit = result.critical_speed_ms * KMH
     assert damping.lines[-1].get_xdata()[0] == pytest.approx(v_crit)
     zeta = np.array([ln.get_ydata() for ln in damping.lines[:-2]])
     least = zeta[np.argmin(zeta.min(axis=1))]
     k = int(np.flatnonzero(np.diff(np.sign(least)))[0])
-    assert speeds[k] * 3.6 <= v_crit <= speeds[k + 1] * 3.6
+    assert speeds[k] * KMH <= v_crit <= speeds[k + 1] * KMH
 
 
 # ------------------------------------------------------------------------------ nonlinear
@@ -119,11 +120,11 @@ def test_nonlinear_and_refined_critical_speed_plots_show_the_runs_and_bracket():
     for result in (nonlinear, refined):
         ax = result.plot().axes[0]
         hunting = _line(ax, "hunting")
-        np.testing.assert_allclose(hunting.get_xdata(), [50.0 * 3.6, 60.0 * 3.6])
+        np.testing.assert_allclose(hunting.get_xdata(), [50.0 * KMH, 60.0 * KMH])
         np.testing.assert_allclose(hunting.get_ydata(), [4.0, 4.0])
         np.testing.assert_allclose(_line(ax, "decaying").get_ydata(), [0.0, 0.0])
         crit = _line(ax, "critical speed 171.0 km/h")
-        assert crit.get_xdata()[0] == pytest.approx(47.5 * 3.6)
+        assert crit.get_xdata()[0] == pytest.approx(47.5 * KMH)
         assert ax.patches[0].get_label() == "final bracket"
         assert ax.get_xlabel() == "speed [km/h]"
     # on an axes of the caller's figure
@@ -147,7 +148,7 @@ def test_bifurcation_diagram_plot_draws_the_chains():
     np.testing.assert_allclose(down.get_xdata(), [180.0, 198.0, 216.0])
     np.testing.assert_allclose(down.get_ydata(), [0.0, 5.0, 6.0])
     # the linear critical speed of the diagram is drawn by default
-    assert _line(ax, "linear: 209 km/h").get_xdata()[0] == pytest.approx(58.0 * 3.6)
+    assert _line(ax, "linear: 209 km/h").get_xdata()[0] == pytest.approx(58.0 * KMH)
     assert ax.get_ylabel() == "limit-cycle amplitude, wheelset lateral [mm]"
 
 
@@ -160,7 +161,7 @@ def test_clearance_sweep_plot_draws_both_methods():
     ax = ClearanceSweep("made-up", rows).plot().axes[0]
     linear = _line(ax, "linear (Taylor)")
     np.testing.assert_allclose(linear.get_xdata(), [1.0, 10.0])
-    np.testing.assert_allclose(linear.get_ydata(), [62.4 * 3.6] * 2)
+    np.testing.assert_allclose(linear.get_ydata(), [62.4 * KMH] * 2)
     assert (ax.get_xlabel(), ax.get_ylabel()) == ("flange clearance [mm]",
                                                   "critical speed [km/h]")
 
@@ -208,7 +209,7 @@ def test_quasilinear_point_plot_is_its_convergence_history():
                 "frequency_hz": 2.0 + 0.1 * i, "residual": 10.0 ** -i} for i in range(4)]
     fig = _point(history).plot()
     speed, freq, residual = fig.axes
-    np.testing.assert_allclose(speed.lines[0].get_ydata(), [h["speed_ms"] * 3.6
+    np.testing.assert_allclose(speed.lines[0].get_ydata(), [h["speed_ms"] * KMH
                                                             for h in history])
     np.testing.assert_allclose(residual.lines[0].get_ydata(), [1.0, 0.1, 0.01, 0.001])
     assert speed.get_ylabel() == "speed [km/h]" and freq.get_ylabel() == "frequency [Hz]"
@@ -231,7 +232,7 @@ def test_quasilinear_branch_and_critical_speed_plots_draw_the_branch():
                 QuasilinearCriticalSpeed(critical_speed_ms=50.0, converged=True, message="m",
                                          branch=branch).plot(linear_speed_ms=60.0)):
         ax = fig.axes[0]
-        np.testing.assert_allclose(ax.lines[0].get_xdata(), branch.speeds * 3.6)
+        np.testing.assert_allclose(ax.lines[0].get_xdata(), branch.speeds * KMH)
         np.testing.assert_allclose(ax.lines[0].get_ydata(), branch.amplitudes * 1e3)
         fold = _line(ax, "fold 180.0 km/h")
         np.testing.assert_allclose(fold.get_xydata(), [[180.0, 3.0]])
@@ -363,7 +364,7 @@ def test_sweep_plot_is_the_critical_speed_curve():
     result = sweep("wickens", {"contact.conicity": [0.1, 0.2]}, "linear", executor="serial")
     ax = result.plot().axes[0]
     np.testing.assert_allclose(ax.lines[0].get_xdata(), [0.1, 0.2])
-    np.testing.assert_allclose(ax.lines[0].get_ydata(), result.grid() * 3.6)
+    np.testing.assert_allclose(ax.lines[0].get_ydata(), result.grid() * KMH)
     assert ax.get_ylabel() == "critical speed [km/h]"
 
 

@@ -154,7 +154,7 @@ def plot_search(result, title: str = "", ax=None) -> Figure:
     else:
         fig = ax.figure
     runs = sorted(result.runs, key=lambda r: r["speed_ms"])
-    v = np.array([r["speed_ms"] for r in runs], dtype=float) * 3.6
+    v = np.array([r["speed_ms"] for r in runs], dtype=float) * KMH
     a = np.array([_run_amplitude(r) for r in runs], dtype=float) * 1e3
     hunting = np.array([bool(r["hunting"]) for r in runs], dtype=bool)
     ax.plot(v[hunting], a[hunting], "o", color="C3", ms=6, ls="none", label="hunting")
@@ -162,10 +162,10 @@ def plot_search(result, title: str = "", ax=None) -> Figure:
             label="decaying")
     if result.bracket_ms is not None:
         lo, hi = result.bracket_ms
-        ax.axvspan(lo * 3.6, hi * 3.6, color="0.85", label="final bracket")
+        ax.axvspan(lo * KMH, hi * KMH, color="0.85", label="final bracket")
     if result.critical_speed_ms is not None:
-        ax.axvline(result.critical_speed_ms * 3.6, color="k", ls="--", lw=1.0,
-                   label=f"critical speed {result.critical_speed_ms * 3.6:.1f} km/h")
+        ax.axvline(result.critical_speed_ms * KMH, color="k", ls="--", lw=1.0,
+                   label=f"critical speed {result.critical_speed_ms * KMH:.1f} km/h")
     ax.set_xlabel("speed [km/h]")
     ax.set_ylabel("end amplitude, wheelset lateral [mm]")
     ax.set_ylim(bottom=-0.3)

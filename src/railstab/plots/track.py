@@ -115,6 +115,6 @@ def plot_random_response(response, title: str = "") -> Figure:
     axes[2].set_ylabel("σ of the linearisation [mm]")
     axes[2].grid(alpha=0.3)
     lo, hi = response.band
-    fig.suptitle(title or f"{response.spectrum} ({lo:g}-{hi:g} m) at {response.speed * 3.6:.1f} "
+    fig.suptitle(title or f"{response.spectrum} ({lo:g}-{hi:g} m) at {response.speed * KMH:.1f} "
                  f"km/h: {response.message}", fontsize=10)
     return fig
