@@ -176,6 +176,7 @@ def _bisection(model, guess: float, pert, opts) -> tuple[Any, dict[str, Any]]:
     """A bisection of runs from ``pert`` around ``guess`` [m/s] (0.85-1.2 times it), its
     bracket widened until it holds the change (down to ``V_FLOOR``)."""
     from railstab.analysis.nonlinear import search
+    from railstab.analysis.status import Status
     from railstab.numerics.executors import SerialExecutor
 
     t = time.perf_counter()
@@ -187,7 +188,7 @@ def _bisection(model, guess: float, pert, opts) -> tuple[Any, dict[str, Any]]:
         n_runs += len(b.runs)
         if b.critical_speed_ms is not None:
             break
-        if "already hunting" in b.message:
+        if b.status is Status.UNSTABLE_AT_V_MIN:
             at_lo = [rec for rec in b.runs if rec["speed_ms"] == lo]
             if lo <= V_FLOOR or (at_lo and at_lo[0]["status"] != "OK"):
                 break  # the start leaves the contact table there: not a hunting cycle

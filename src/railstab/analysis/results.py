@@ -7,7 +7,8 @@ quasilinear.critical.QuasilinearCriticalSpeed`) and the fold refined by short ru
 (:class:`~railstab.analysis.quasilinear.refine.RefinedFold`) — returns a subclass of
 :class:`CriticalSpeedResult`: the same common fields, and one ``to_dict()`` shape with SI
 suffixes on every quantity (``_ms``, ``_hz``, ``_m``), the common keys first, then the method's
-own.
+own. Its ``status`` (:class:`~railstab.analysis.status.Status`) says how the search ended,
+in the same words for every method; ``converged`` is derived from it.
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from ..records import finite_or_none
+from .status import Status, status_of
 
 #: km/h per m/s
 KMH = 3.6
@@ -32,16 +34,18 @@ class CriticalSpeedResult:
     definition : str
         One sentence: which critical speed this is (the definition the method uses).
     critical_speed_ms : float or None
-        [m/s]; None when none was found in the range searched (``message`` says why).
+        [m/s]; None when none was found in the range searched (``status`` says why).
     frequency_hz : float or None
         Hunting frequency at the critical speed [Hz] (None without a critical speed).
     mode : Mode, dict or None
         The hunting mode at the critical speed (a :class:`~railstab.analysis.linear.modes.Mode`
         or its dict), None if there is none.
-    converged : bool
-        Whether the method's search and iterations converged.
+    status : Status
+        How the search ended: ``found``, ``stable_in_range``, ``unstable_at_v_min`` or
+        ``not_converged`` (:class:`~railstab.analysis.status.Status`; a plain string is
+        accepted and checked). Branch on this, never on ``message``.
     message : str
-        What happened, in words.
+        What happened, in words (for people; its text may change).
     settings : dict
         Every setting the result depends on (JSON-ready).
     """
@@ -51,9 +55,18 @@ class CriticalSpeedResult:
     critical_speed_ms: float | None
     frequency_hz: float | None = None
     mode: Any = None
-    converged: bool
+    status: Status
     message: str
     settings: dict[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "status", status_of(self.status))
+
+    @property
+    def converged(self) -> bool:
+        """Whether the search reached a verdict for its range (``status`` ``found`` or
+        ``stable_in_range``; kept for compatibility, derived from ``status``)."""
+        return self.status.converged
 
     @property
     def critical_speed_kmh(self) -> float | None:
@@ -67,15 +80,15 @@ class CriticalSpeedResult:
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready dict: ``method``, ``definition``, ``critical_speed_ms``,
-        ``critical_speed_kmh``, ``frequency_hz``, ``mode``, ``converged``, ``message``,
-        ``settings``, then :meth:`extras` (NaN -> None)."""
+        ``critical_speed_kmh``, ``frequency_hz``, ``mode``, ``status``, ``converged``,
+        ``message``, ``settings``, then :meth:`extras` (NaN -> None)."""
         mode = self.mode.to_dict() if hasattr(self.mode, "to_dict") else self.mode
         return {"method": self.method, "definition": self.definition,
                 "critical_speed_ms": finite_or_none(self.critical_speed_ms),
                 "critical_speed_kmh": finite_or_none(self.critical_speed_kmh),
                 "frequency_hz": finite_or_none(self.frequency_hz), "mode": mode,
-                "converged": bool(self.converged), "message": self.message,
-                "settings": self.settings, **self.extras()}
+                "status": self.status.value, "converged": bool(self.converged),
+                "message": self.message, "settings": self.settings, **self.extras()}
 
 
 def error_pct(value: float | None, reference: float | None) -> float | None:

@@ -25,6 +25,7 @@ from ..._checks import increasing_positive, positive
 from ...vehicle.load import as_model
 from ...vehicle.model import VehicleModel
 from ..results import CriticalSpeedResult
+from ..status import Status
 from .modes import KMH, eigen, modes_of, state_matrix
 
 #: lowest and highest speed [m/s] of the linear and quasilinear critical-speed searches unless
@@ -175,8 +176,9 @@ def critical_speed(model: VehicleModel, v_min: float = V_MIN, v_max: float = V_M
     Returns
     -------
     CriticalSpeed
-        ``critical_speed_ms`` None when the model is stable up to ``v_max`` (converged) or
-        already unstable at ``v_min`` (not converged); ``mode`` the mode that becomes unstable.
+        ``critical_speed_ms`` None when the model is stable up to ``v_max`` (status
+        ``stable_in_range``) or already unstable at ``v_min`` (``unstable_at_v_min``); ``mode``
+        the mode that becomes unstable.
     """
     model = as_model(model)
     v_lo = positive("v_min", v_min)
@@ -202,7 +204,8 @@ def critical_speed(model: VehicleModel, v_min: float = V_MIN, v_max: float = V_M
     if prev_a >= 0.0:
         _resolved(model, v_lo, prev_a)
         return CriticalSpeed(critical_speed_ms=None, mode=eigen(model, v_lo).least_damped(),
-                             converged=False, message=f"already unstable at v_min = {v_lo:g} m/s",
+                             status=Status.UNSTABLE_AT_V_MIN,
+                             message=f"already unstable at v_min = {v_lo:g} m/s",
                              settings=settings)
     for v in grid[1:]:
         a = alpha(v)
@@ -213,9 +216,9 @@ def critical_speed(model: VehicleModel, v_min: float = V_MIN, v_max: float = V_M
                 else None
             freq = mode.frequency_hz if mode is not None else 0.0
             return CriticalSpeed(critical_speed_ms=float(vc), frequency_hz=freq, mode=mode,
-                                 converged=True,
+                                 status=Status.FOUND,
                                  message="Hopf point located" if mode is not None else
                                  "real eigenvalue crosses zero (divergence)", settings=settings)
         prev_v, prev_a = v, a
-    return CriticalSpeed(critical_speed_ms=None, converged=True,
+    return CriticalSpeed(critical_speed_ms=None, status=Status.STABLE_IN_RANGE,
                          message=f"stable up to v_max = {v_hi:g} m/s", settings=settings)

@@ -27,6 +27,7 @@ from ...track.curve import Curve, steady
 from ...vehicle.model import VehicleModel
 from ...vehicle.rhs import rhs_parameters, vehicle_rhs
 from ..curving import CurvingResult, curving_equilibrium
+from ..status import Status
 from .critical import V_MAX, V_MIN, CriticalSpeed, critical_speed
 from .modes import modes_of
 
@@ -141,7 +142,8 @@ def critical_speed_in_curve(model: VehicleModel, curve: Curve | None, v_min: flo
         grid = np.array(feasible)
     prev_v, prev_a = grid[0], alpha(grid[0])
     if prev_a >= 0.0:
-        return CriticalSpeed(critical_speed_ms=None, converged=False, definition=DEFINITION,
+        return CriticalSpeed(critical_speed_ms=None, status=Status.UNSTABLE_AT_V_MIN,
+                             definition=DEFINITION,
                              message=f"already unstable at v_min = {v_lo:g} m/s",
                              settings=settings)
     for v in grid[1:]:
@@ -158,10 +160,11 @@ def critical_speed_in_curve(model: VehicleModel, curve: Curve | None, v_min: flo
                 if freq > 0 else None
             settings["equilibrium_wheelset_offsets_m"] = [float(y) for y in eq.wheelset_offsets]
             return CriticalSpeed(critical_speed_ms=float(vc), frequency_hz=float(freq),
-                                 mode=mode, converged=True, definition=DEFINITION,
+                                 mode=mode, status=Status.FOUND, definition=DEFINITION,
                                  message="Hopf point located" if freq > 0 else
                                  "real eigenvalue crosses zero (divergence)",
                                  settings=settings)
         prev_v, prev_a = v, a
-    return CriticalSpeed(critical_speed_ms=None, converged=True, definition=DEFINITION,
-                         message=f"stable up to v_max = {v_hi:g} m/s", settings=settings)
+    return CriticalSpeed(critical_speed_ms=None, status=Status.STABLE_IN_RANGE,
+                         definition=DEFINITION, message=f"stable up to v_max = {v_hi:g} m/s",
+                         settings=settings)

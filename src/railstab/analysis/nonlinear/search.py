@@ -45,6 +45,7 @@ from ...numerics.roots import bisect_bracket
 from ...vehicle.model import VehicleModel
 from ..linear.critical import V_MAX_REFERENCE
 from ..results import CriticalSpeedResult
+from ..status import Status
 from .runs import (
     RunOptions,
     check_start,
@@ -120,7 +121,7 @@ class NonlinearCriticalSpeed(CriticalSpeedResult):
 
 
 def _result(search: str, model: VehicleModel, speed: float | None, best: dict[str, Any] | None,
-            converged: bool, message: str, tolerance: float, runs: list[dict[str, Any]],
+            status: Status, message: str, tolerance: float, runs: list[dict[str, Any]],
             settings: dict[str, Any], bracket: tuple[float, float] | None = None
             ) -> NonlinearCriticalSpeed:
     mode = None
@@ -132,7 +133,7 @@ def _result(search: str, model: VehicleModel, speed: float | None, best: dict[st
     return NonlinearCriticalSpeed(
         definition=DEFINITIONS[search], search=search, critical_speed_ms=speed,
         frequency_hz=None if best is None else best["frequency_hz"], mode=mode,
-        converged=converged, message=message, settings=settings,
+        status=status, message=message, settings=settings,
         amplitude_m=None if best is None else best["amplitude_m"], tolerance_ms=tolerance,
         bracket_ms=bracket, runs=tuple(runs))
 
@@ -202,8 +203,9 @@ def bisection(model: VehicleModel, v_min: float | None = None, v_max: float | No
     -------
     NonlinearCriticalSpeed
         ``search="bisection"``; ``critical_speed_ms`` None when ``v_max`` does not hunt
-        (converged: stable in the range for this perturbation) or ``v_min`` already hunts
-        (not converged: lower ``v_min``).
+        (status ``stable_in_range``, for this perturbation) or ``v_min`` already hunts
+        (``unstable_at_v_min``: lower ``v_min``); ``not_converged`` (with the best estimate)
+        when ``max_rounds`` ended before the tolerance.
     """
     lo, hi, lin = linear_speed_range(model, v_min, v_max,
                                      options.curve if options is not None else None)
@@ -232,11 +234,11 @@ def bisection(model: VehicleModel, v_min: float | None = None, v_max: float | No
                 "flange_clearance_m": model.flange_clearance}
     (r_lo, _), (r_hi, _) = run_many(ex, model, [lo, hi], pert, opts, tick)
     if not r_hi["hunting"]:
-        return _result("bisection", model, None, None, True,
+        return _result("bisection", model, None, None, Status.STABLE_IN_RANGE,
                        f"no sustained hunting up to v_max = {hi:.4g} m/s from this "
                        f"perturbation", tol, runs, settings)
     if r_lo["hunting"]:
-        return _result("bisection", model, None, None, False,
+        return _result("bisection", model, None, None, Status.UNSTABLE_AT_V_MIN,
                        f"already hunting at v_min = {lo:.4g} m/s: lower v_min", tol, runs,
                        settings)
     best = r_hi
@@ -253,14 +255,14 @@ def bisection(model: VehicleModel, v_min: float | None = None, v_max: float | No
                              max_rounds=max_rounds)
     lo, hi, rounds, monotonic = bracket.false_end, bracket.true_end, bracket.rounds, \
         bracket.monotonic
-    converged = 0.5 * (hi - lo) <= tol
+    status = Status.FOUND if 0.5 * (hi - lo) <= tol else Status.NOT_CONVERGED
     message = (f"bisection in {rounds} rounds of {k} runs: decaying at {lo:.4g} m/s, "
                f"hunting at {hi:.4g} m/s")
     if not monotonic:
         message += " (non-monotonic: some run decayed above a hunting one; the lowest " \
                    "hunting speed is kept)"
     settings["monotonic"] = monotonic
-    return _result("bisection", model, 0.5 * (lo + hi), best, converged, message,
+    return _result("bisection", model, 0.5 * (lo + hi), best, status, message,
                    0.5 * (hi - lo), runs, settings, (lo, hi))
 
 
@@ -294,7 +296,8 @@ def ramp(model: VehicleModel, v_start: float | None = None, v_stop: float | None
     Returns
     -------
     NonlinearCriticalSpeed
-        ``search="ramp"``; None when the first run does not hunt.
+        ``search="ramp"``; None when the first run does not hunt (status
+        ``stable_in_range``) or the cycle outlives ``v_stop`` (``unstable_at_v_min``).
 
     Notes
     -----
@@ -327,7 +330,7 @@ def ramp(model: VehicleModel, v_start: float | None = None, v_stop: float | None
     first, state = run(hi, None)
     state = _continuation(first, state, settings)
     if not first["hunting"]:
-        return _result("ramp", model, None, None, True,
+        return _result("ramp", model, None, None, Status.STABLE_IN_RANGE,
                        f"no hunting at v_start = {hi:.4g} m/s from this perturbation", tol,
                        runs, settings)
     last = first
@@ -335,7 +338,7 @@ def ramp(model: VehicleModel, v_start: float | None = None, v_stop: float | None
     while True:
         v = last["speed_ms"] - dv
         if v < lo:
-            return _result("ramp", model, None, None, False,
+            return _result("ramp", model, None, None, Status.UNSTABLE_AT_V_MIN,
                            f"still hunting at {last['speed_ms']:.4g} m/s, the next step is "
                            f"below v_stop = {lo:.4g} m/s", tol, runs, settings)
         record, final = run(v, state)
@@ -347,7 +350,7 @@ def ramp(model: VehicleModel, v_start: float | None = None, v_stop: float | None
             break
         dv *= 0.5
     bracket = (v_dead, last["speed_ms"])
-    return _result("ramp", model, 0.5 * (bracket[0] + bracket[1]), last, True,
+    return _result("ramp", model, 0.5 * (bracket[0] + bracket[1]), last, Status.FOUND,
                    f"ramp down from {hi:.4g} m/s in {len(runs)} runs: last hunting at "
                    f"{bracket[1]:.4g} m/s, decayed at {bracket[0]:.4g} m/s",
                    0.5 * (bracket[1] - bracket[0]), runs, settings, bracket)

@@ -26,8 +26,15 @@ from ...records import finite_or_none
 from ...vehicle.model import VehicleModel
 from ..linear.critical import V_MAX, V_MIN
 from ..linear.modes import KMH
+from ..status import Status
 from .balance import DEFAULT_HARMONICS, Balance
-from .critical import QuasilinearCriticalSpeed, point_result, settings_of
+from .critical import (
+    QuasilinearCriticalSpeed,
+    branch_status,
+    no_fold_message,
+    point_result,
+    settings_of,
+)
 from .iteration import DEFAULT_MAX_ITER, DEFAULT_TOL
 from .point import QuasilinearPoint, reference_index, solve_amplitude, taylor_start
 
@@ -55,7 +62,7 @@ class QuasilinearBranch:
     frequencies : numpy.ndarray
         Hunting frequency [Hz].
     converged : numpy.ndarray
-        Convergence of each point.
+        Convergence of each point's iteration (its ``PointStatus`` is ``converged``).
     stable : numpy.ndarray
         True where dV/dA > 0 (stable cycles), False where dV/dA < 0.
     results : tuple of QuasilinearCriticalSpeed
@@ -93,12 +100,16 @@ class QuasilinearBranch:
         (``definition`` says it is the fold; ``message`` warns when the fold is at an end of
         the amplitude range, where it may lie beyond)."""
         i = self.fold_index
-        if i is None:
+        if i is None or any(r.status is Status.UNSTABLE_AT_V_MIN for r in self.results):
+            # no point in range, or a cycle below v_min: the lowest speed lies outside
             msgs = sorted({r.message for r in self.results})
+            status = branch_status(self.results)
+            settings = dict(self.results[0].settings) if self.results else {}
+            bounds = (settings.get("v_min_ms", V_MIN), settings.get("v_max_ms", V_MAX))
             return QuasilinearCriticalSpeed(
-                definition=BRANCH_FOLD_DEFINITION, critical_speed_ms=None,
-                converged=bool(np.all(self.converged)),
-                message="no point of the branch has a critical speed: " + "; ".join(msgs),
+                definition=BRANCH_FOLD_DEFINITION, critical_speed_ms=None, status=status,
+                message=no_fold_message(status, bounds, "no point of the branch has a "
+                                        "critical speed: " + "; ".join(msgs)),
                 evaluations=sum(r.evaluations for r in self.results))
         point = self.results[i]
         edge = i in (0, self.amplitudes.size - 1)
@@ -128,11 +139,15 @@ class QuasilinearBranch:
         return float(np.interp(speed, v[order], a[order]))
 
     def rows(self) -> list[dict[str, Any]]:
+        """One row per point: amplitude [mm], speed [m/s, km/h], frequency [Hz], ``converged``
+        (its iteration), ``stable`` (its cycle) and ``status`` (its critical-speed
+        :class:`~railstab.analysis.status.Status`)."""
         return [{"amplitude_mm": float(a * 1e3), "speed_ms": finite_or_none(v),
                  "speed_kmh": finite_or_none(v * KMH), "frequency_hz": finite_or_none(f),
-                 "converged": bool(c), "stable": bool(s)}
-                for a, v, f, c, s in zip(self.amplitudes, self.speeds, self.frequencies,
-                                         self.converged, self.stable, strict=True)]
+                 "converged": bool(c), "stable": bool(s), "status": r.status.value}
+                for a, v, f, c, s, r in zip(self.amplitudes, self.speeds, self.frequencies,
+                                            self.converged, self.stable, self.results,
+                                            strict=True)]
 
     def to_dict(self) -> dict[str, Any]:
         return {"method": "quasilinear", "fold_speed_ms": self.fold_speed_ms,
@@ -163,7 +178,8 @@ def make_branch(amps: np.ndarray, results: tuple[QuasilinearCriticalSpeed, ...]
                        for r in results])
     freqs = np.array([np.nan if r.frequency_hz is None or r.critical_speed_ms is None
                       else r.frequency_hz for r in results])
-    conv = np.array([r.converged for r in results], dtype=bool)
+    conv = np.array([r.point.converged if r.point is not None else r.converged
+                     for r in results], dtype=bool)
     slope = np.gradient(speeds, amps) if amps.size > 1 else np.zeros(1)
     stable = np.where(np.isfinite(slope), slope > 0.0, False)
     return QuasilinearBranch(amps, speeds, freqs, conv, stable, tuple(results))

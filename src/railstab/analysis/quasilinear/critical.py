@@ -34,6 +34,7 @@ from ...vehicle.model import VehicleModel
 from ..criterion import HUNTING_AMPLITUDE
 from ..linear.critical import V_MAX, V_MIN
 from ..results import CriticalSpeedResult
+from ..status import PointStatus, Status
 from .balance import DEFAULT_HARMONICS, Balance
 from .iteration import DEFAULT_MAX_ITER, DEFAULT_TOL
 from .point import (
@@ -103,7 +104,8 @@ class QuasilinearCriticalSpeed(CriticalSpeedResult):
             out["seed_rule"] = None if rule is None else {
                 "definition": "critical speed at A = the flange clearance (Alonso & Giménez)",
                 "amplitude_m": rule.amplitude_m, "critical_speed_ms": rule.critical_speed_ms,
-                "critical_speed_kmh": rule.critical_speed_kmh, "converged": rule.converged,
+                "critical_speed_kmh": rule.critical_speed_kmh, "status": rule.status.value,
+                "converged": rule.converged,
                 "message": rule.message}
             out["branch"] = None if self.branch is None else self.branch.rows()
         return out
@@ -118,24 +120,68 @@ def settings_of(model: VehicleModel, balance: Balance, v_min: float, v_max: floa
             "hunting_amplitude_m": HUNTING_AMPLITUDE}
 
 
+def point_status(point: QuasilinearPoint, bounds: tuple[float, float]) -> Status:
+    """The critical-speed status of one point solved on the stability boundary, from its
+    :class:`~railstab.analysis.status.PointStatus` and speed [m/s] against ``bounds``
+    (v_min, v_max): a cycle placed above ``v_max`` (converged there, or its iteration left the
+    range or passed the search's ceiling above it) is ``stable_in_range``; one placed below
+    ``v_min`` is ``unstable_at_v_min``; a converged one in range ``found``; else
+    ``not_converged``."""
+    lo, hi = bounds
+    placed = point.status in (PointStatus.CONVERGED, PointStatus.OUT_OF_RANGE)
+    if (placed or point.status is PointStatus.ABOVE_CEILING) and point.speed > hi:
+        return Status.STABLE_IN_RANGE
+    if placed and point.speed < lo:
+        return Status.UNSTABLE_AT_V_MIN
+    return Status.FOUND if point.converged else Status.NOT_CONVERGED
+
+
+def branch_status(results: tuple[QuasilinearCriticalSpeed, ...] | list) -> Status:
+    """The status of a branch without a critical speed in range, from its points' results:
+    ``unstable_at_v_min`` when a cycle lies below v_min, ``stable_in_range`` when every point
+    lies above v_max, else ``not_converged`` (a point that failed may hide the fold)."""
+    statuses = [r.status for r in results]
+    if Status.UNSTABLE_AT_V_MIN in statuses:
+        return Status.UNSTABLE_AT_V_MIN
+    if statuses and all(s is Status.STABLE_IN_RANGE for s in statuses):
+        return Status.STABLE_IN_RANGE
+    return Status.NOT_CONVERGED
+
+
 def point_result(point: QuasilinearPoint, bounds: tuple[float, float], settings: dict[str, Any],
                  evaluations: int, definition: str = DEFINITION) -> QuasilinearCriticalSpeed:
-    """The critical-speed result of one point solved on the stability boundary."""
+    """The critical-speed result of one point solved on the stability boundary (its status
+    from :func:`point_status`)."""
     lo, hi = bounds
-    inside = point.converged and lo <= point.speed <= hi
+    status = point_status(point, bounds)
+    inside = status is Status.FOUND
     if inside:
         message = "zero damping located (the cycle of this amplitude exists here)"
-    elif point.converged:
-        side = "above v_max" if point.speed > hi else "below v_min"
-        message = (f"the cycle of this amplitude lies {side} ({point.speed:.4g} m/s): no "
-                   f"critical speed in [{lo:.4g}, {hi:.4g}] m/s")
+    elif status in (Status.STABLE_IN_RANGE, Status.UNSTABLE_AT_V_MIN):
+        side = "above v_max" if status is Status.STABLE_IN_RANGE else "below v_min"
+        where = (f"lies {side} ({point.speed:.4g} m/s)" if point.converged else
+                 f"left the range {side} ({point.status.value} at {point.speed:.4g} m/s)")
+        message = (f"the cycle of this amplitude {where}: no critical speed in "
+                   f"[{lo:.4g}, {hi:.4g}] m/s")
     else:
         message = f"the iteration did not converge: {point.message}"
     return QuasilinearCriticalSpeed(
         definition=definition, critical_speed_ms=point.speed if inside else None,
         frequency_hz=point.mode.frequency_hz if inside else None,
-        mode=point.mode if inside else None, converged=point.converged, message=message,
+        mode=point.mode if inside else None, status=status, message=message,
         settings=settings, amplitude_m=point.amplitude, point=point, evaluations=evaluations)
+
+
+def no_fold_message(status: Status, bounds: tuple[float, float], fallback: str) -> str:
+    """The message of a branch without a critical speed in range (``fallback`` when its
+    status is ``not_converged``)."""
+    if status is Status.STABLE_IN_RANGE:
+        return (f"stable up to v_max = {bounds[1]:.4g} m/s: every cycle of the branch lies "
+                "above it")
+    if status is Status.UNSTABLE_AT_V_MIN:
+        return (f"already unstable at v_min = {bounds[0]:.4g} m/s: a cycle of the branch lies "
+                "below it")
+    return fallback
 
 
 def quasilinear_critical_speed(model: VehicleModel, amplitude: float | None = None, *,
@@ -177,8 +223,9 @@ def quasilinear_critical_speed(model: VehicleModel, amplitude: float | None = No
     Returns
     -------
     QuasilinearCriticalSpeed
-        ``critical_speed_ms`` None when no cycle was found in [v_min, v_max] (``message``
-        says why); ``converged`` False when an iteration did not converge.
+        ``critical_speed_ms`` None when no cycle was found in [v_min, v_max]; ``status``
+        says why (``stable_in_range``: every cycle lies above v_max; ``unstable_at_v_min``: a
+        cycle lies below v_min; ``not_converged``: an iteration did not converge).
     """
     from ...vehicle.load import as_model
     from .fold import amplitude_range, fold_search
@@ -230,15 +277,17 @@ def quasilinear_critical_speed(model: VehicleModel, amplitude: float | None = No
                                          speed_bounds=(lo, hi))
         rule = point_result(rule_point, (lo, hi), settings, 1)
     n = len(search.points) + search.skipped + (rule is not None)
-    if search.fold is None:
+    if search.fold is None or any(r.status is Status.UNSTABLE_AT_V_MIN for r in branch.results):
+        # no point in range, or a cycle below v_min: the branch's lowest speed lies outside
+        status = branch_status(branch.results)
         return QuasilinearCriticalSpeed(
-            definition=FOLD_DEFINITION, critical_speed_ms=None, converged=False,
-            message=search.message, settings=settings, evaluations=n, seed_rule=rule,
-            branch=branch)
+            definition=FOLD_DEFINITION, critical_speed_ms=None, status=status,
+            message=no_fold_message(status, (lo, hi), search.message), settings=settings,
+            evaluations=n, seed_rule=rule, branch=branch)
     base = point_result(search.fold, (lo, hi), settings, n, FOLD_DEFINITION)
     return QuasilinearCriticalSpeed(
         definition=FOLD_DEFINITION, critical_speed_ms=base.critical_speed_ms,
-        frequency_hz=base.frequency_hz, mode=base.mode, converged=base.converged,
+        frequency_hz=base.frequency_hz, mode=base.mode, status=base.status,
         message=search.message if base.converged else base.message, settings=settings,
         amplitude_m=search.fold.amplitude, point=search.fold, evaluations=n,
         branch_kind=search.kind, seed_rule=rule, branch=branch)

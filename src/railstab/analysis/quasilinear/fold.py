@@ -30,8 +30,9 @@ import numpy as np
 
 from ...vehicle.model import VehicleModel
 from ..criterion import HUNTING_AMPLITUDE
+from ..status import PointStatus
 from .balance import Balance, Motion
-from .iteration import ABOVE_CEILING, State, rival_mode
+from .iteration import State, rival_mode
 from .point import QuasilinearPoint, solve_amplitude
 
 #: points of the coarse grid of amplitudes (without a flange)
@@ -266,9 +267,9 @@ def fold_search(model: VehicleModel, balance: Balance, start: State, a_min: floa
                                    speed_tol=COARSE_SPEED_TOL if coarse else None)
 
         p = one(st)
-        if restarts and not p.converged and not p.message.startswith(ABOVE_CEILING):
+        if restarts and not p.converged and p.status is not PointStatus.ABOVE_CEILING:
             p = restart(a, st, p, one)
-        if ceiling is not None and p.message.startswith(ABOVE_CEILING):
+        if ceiling is not None and p.status is PointStatus.ABOVE_CEILING:
             out.above.append(p)
         else:
             out.points.append(p)
@@ -288,7 +289,7 @@ def fold_search(model: VehicleModel, balance: Balance, start: State, a_min: floa
         last = p
         below_flange = clearance is None or a < clearance * (1.0 - 1e-9)
         for _ in range(RIVAL_RESTARTS if below_flange else 0):
-            if p.converged or last.state is None or last.message.startswith(ABOVE_CEILING):
+            if p.converged or last.state is None or last.status is PointStatus.ABOVE_CEILING:
                 break
             rival = rival_mode(balance, last.state)
             if rival is None:
@@ -333,7 +334,7 @@ def fold_search(model: VehicleModel, balance: Balance, start: State, a_min: floa
                    and a >= clearance * (1.0 - 1e-9) else None)
         p = solve(float(a), predicted(float(a), state), coarse=True, ceiling=ceiling,
                   restarts=True)
-        if p.message.startswith(ABOVE_CEILING):
+        if p.status is PointStatus.ABOVE_CEILING:
             continue
         coarse.append(p)
         if p.converged:

@@ -25,6 +25,7 @@ from typing import Any
 
 import numpy as np
 
+from ..status import PointStatus
 from .balance import Balance, Motion
 from .hopf import EigenPair, newton_pair
 
@@ -55,10 +56,15 @@ class Outcome:
     """The result of one iteration."""
 
     state: State
-    converged: bool
+    status: PointStatus
     iterations: int
     history: list[dict[str, Any]] = field(default_factory=list)
     message: str = ""
+
+    @property
+    def converged(self) -> bool:
+        """Whether the fixed point was reached (``status`` ``converged``)."""
+        return self.status.converged
 
 
 #: the wheelset of largest lateral amplitude is re-chosen as the reference only when it exceeds
@@ -87,7 +93,8 @@ def scale_to(balance: Balance, q: np.ndarray, amplitude: float, reference: int |
     return q * factor, j, factor
 
 
-#: the message of an iteration stopped by its speed ceiling
+#: the message of an iteration stopped by its speed ceiling (its status is
+#: ``PointStatus.ABOVE_CEILING``)
 ABOVE_CEILING = "above the speed ceiling of the search"
 
 
@@ -96,9 +103,10 @@ def iterate(balance: Balance, start: State, amplitude: float, *, free_speed: boo
             max_iter: int = DEFAULT_MAX_ITER, speed_bounds: tuple[float, float] | None = None,
             speed_ceiling: float | None = None, speed_tol: float | None = None) -> Outcome:
     """Iterate to the self-consistent cycle of amplitude A (see the module docstring). On the
-    boundary, ``speed_ceiling`` [m/s] stops the iteration (not converged, the message starts
-    with :data:`ABOVE_CEILING`) once the speed lies above it for two iterations in a row: a
-    search that only needs to know the cycle is faster than that skips the rest.
+    boundary, ``speed_ceiling`` [m/s] stops the iteration (status ``above_ceiling``) once the
+    speed lies above it for two iterations in a row: a search that only needs to know the
+    cycle is faster than that skips the rest. The outcome's ``status`` (a
+    :class:`~railstab.analysis.status.PointStatus`) says how it ended.
 
     ``speed_tol`` (on the boundary): the iteration also ends, converged, when the speed and
     the frequency of the last :data:`SPEED_WINDOW` steps agree within this relative spread
@@ -167,7 +175,7 @@ def iterate(balance: Balance, start: State, amplitude: float, *, free_speed: boo
                             motion.speed if free_speed else max(motion.omega, 1.0)]])
     xs: list[np.ndarray] = []
     fs: list[np.ndarray] = []
-    converged = False
+    status = PointStatus.NOT_CONVERGED
     message = "converged"
     it = 0
     for it in range(1, max_iter + 1):
@@ -175,7 +183,7 @@ def iterate(balance: Balance, start: State, amplitude: float, *, free_speed: boo
         try:
             m2, lam2, hstep = step(m, lam)
         except _Failure as exc:
-            message = str(exc)
+            status, message = PointStatus.FAILED, str(exc)
             break
         gz = pack(m2, lam2)
         f = (gz - z) / scale
@@ -186,7 +194,7 @@ def iterate(balance: Balance, start: State, amplitude: float, *, free_speed: boo
                         "higher_harmonic_step": hstep})
         if res < tol:
             z = gz
-            converged = True
+            status = PointStatus.CONVERGED
             break
         if speed_tol is not None and free_speed and len(history) >= SPEED_WINDOW:
             last = history[-SPEED_WINDOW:]
@@ -195,18 +203,20 @@ def iterate(balance: Balance, start: State, amplitude: float, *, free_speed: boo
             if (max(v) - min(v) <= speed_tol * min(v)
                     and max(w) - min(w) <= speed_tol * min(w)):
                 z = gz
-                converged = True
+                status = PointStatus.CONVERGED
                 message = (f"converged in speed and frequency (spread below {speed_tol:.1g} "
                            f"over {SPEED_WINDOW} steps; the cycle's shape residual {res:.2g}: "
                            f"near-degenerate modes)")
                 break
         if speed_ceiling is not None and free_speed and it >= 2 and min(
                 m2.speed, history[-2]["speed_ms"]) > speed_ceiling:
+            status = PointStatus.ABOVE_CEILING
             message = f"{ABOVE_CEILING} ({m2.speed:.4g} > {speed_ceiling:.4g} m/s)"
             z = gz
             break
         if speed_bounds is not None and free_speed and not (
                 0.5 * speed_bounds[0] <= m2.speed <= 2.0 * speed_bounds[1]):
+            status = PointStatus.OUT_OF_RANGE
             message = (f"the speed left the range searched ({m2.speed:.4g} m/s): no critical "
                        f"speed at this amplitude in range")
             z = gz
@@ -227,10 +237,10 @@ def iterate(balance: Balance, start: State, amplitude: float, *, free_speed: boo
     else:
         message = f"not converged in {max_iter} iterations (residual {res:.2g})"
     m, lam = unpack(z)
-    if converged:
+    if status.converged:
         lam = cache["pair"].eigenvalue
     state = State(m, lam, cache.get("k"), cache.get("c"), cache.get("cv"), cache.get("faces"))
-    return Outcome(state, converged, it, history, message)
+    return Outcome(state, status, it, history, message)
 
 
 def full_pair(balance: Balance, k_eq: np.ndarray, c_eq: np.ndarray, c_v: np.ndarray,

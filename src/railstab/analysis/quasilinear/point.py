@@ -32,6 +32,7 @@ import numpy as np
 from ..._checks import positive
 from ...vehicle.model import VehicleModel
 from ..linear.modes import KMH, Mode, modes_of
+from ..status import PointStatus
 from .balance import DEFAULT_HARMONICS, Balance, Motion
 from .iteration import DEFAULT_MAX_ITER, DEFAULT_TOL, Outcome, State, iterate
 
@@ -52,8 +53,10 @@ class QuasilinearPoint:
         ratio, shape).
     iterations : int
         Iterations made.
-    converged : bool
-        Whether the fixed point was reached (residual below the tolerance).
+    status : PointStatus
+        How the iteration ended: ``converged``, ``out_of_range``, ``above_ceiling``,
+        ``failed`` or ``not_converged`` (:class:`~railstab.analysis.status.PointStatus`;
+        branch on this, never on ``message``).
     history : tuple of dict
         Per iteration: eigenvalue (real, imag) [1/s], frequency [Hz], speed [m/s], residual
         (the convergence history of the seed paper's figure 6).
@@ -74,7 +77,7 @@ class QuasilinearPoint:
     amplitude: float
     mode: Mode
     iterations: int
-    converged: bool
+    status: PointStatus
     history: tuple[dict[str, Any], ...]
     reference_wheelset: str
     stiffness: np.ndarray = field(repr=False)
@@ -84,6 +87,11 @@ class QuasilinearPoint:
     faces: tuple = field(default=(), repr=False)
     element_names: tuple[str, ...] = field(default=(), repr=False)
     state: State | None = field(default=None, repr=False)
+
+    @property
+    def converged(self) -> bool:
+        """Whether the fixed point was reached (``status`` ``converged``; derived from it)."""
+        return self.status.converged
 
     @property
     def real_part(self) -> float:
@@ -110,7 +118,7 @@ class QuasilinearPoint:
         return {"speed_ms": self.speed, "speed_kmh": self.speed * KMH,
                 "amplitude_m": self.amplitude, "reference_wheelset": self.reference_wheelset,
                 "mode": self.mode.to_dict(), "iterations": self.iterations,
-                "converged": self.converged, "message": self.message,
+                "status": self.status.value, "converged": self.converged, "message": self.message,
                 "harmonics": list(self.motion.harmonics),
                 "third_harmonic_ratio": self.harmonic_ratio(3),
                 "history": list(self.history), "coefficients": self.coefficients}
@@ -221,7 +229,7 @@ def make_point(model: VehicleModel, balance: Balance, outcome: Outcome, amplitud
     j = int(np.argmax(np.abs(q[balance.lateral])))
     n = model.n_dof
     return QuasilinearPoint(
-        float(m.speed), float(amplitude), mode, outcome.iterations, outcome.converged,
+        float(m.speed), float(amplitude), mode, outcome.iterations, outcome.status,
         tuple(outcome.history), model.wheelsets[j].name,
         st.stiffness if st.stiffness is not None else np.zeros((n, n)),
         st.damping if st.damping is not None else np.zeros((n, n)), m, outcome.message,

@@ -27,6 +27,7 @@ from ...vehicle.elements.base import Cycle
 from ...vehicle.model import VehicleModel
 from ..criterion import HuntingCriterion
 from ..results import CriticalSpeedResult
+from ..status import Status
 from .branch import QuasilinearBranch
 from .point import QuasilinearPoint
 
@@ -110,7 +111,7 @@ def refine_fold(model: VehicleModel, branch: QuasilinearBranch, *,
     Returns
     -------
     RefinedFold
-        ``critical_speed_ms`` None (not converged) when the branch has no fold or the
+        ``critical_speed_ms`` None (status ``not_converged``) when the branch has no fold or the
         widened bracket does not hold the change from decaying to hunting.
     """
     from ..nonlinear.simulation import simulate
@@ -121,7 +122,7 @@ def refine_fold(model: VehicleModel, branch: QuasilinearBranch, *,
                 "run_cycles": cycles, "criterion": crit.to_dict(),
                 "amplitudes_m": [float(a) for a in branch.amplitudes]}
     if fold is None:
-        return RefinedFold(critical_speed_ms=None, converged=False,
+        return RefinedFold(critical_speed_ms=None, status=Status.NOT_CONVERGED,
                            message="no fold on the quasilinear branch", settings=settings)
     i0 = branch.fold_index
     fold_point = branch.results[i0].point
@@ -140,7 +141,7 @@ def refine_fold(model: VehicleModel, branch: QuasilinearBranch, *,
         return sim.hunting
 
     def failed(message: str) -> RefinedFold:
-        return RefinedFold(critical_speed_ms=None, converged=False, message=message,
+        return RefinedFold(critical_speed_ms=None, status=Status.NOT_CONVERGED, message=message,
                            settings=settings, fold_speed_ms=fold, runs=tuple(runs))
 
     lo, hi = fold * (1.0 - bracket), fold * (1.0 + bracket)
@@ -158,7 +159,8 @@ def refine_fold(model: VehicleModel, branch: QuasilinearBranch, *,
     lowest = min((r for r in runs if r["hunting"]), key=lambda r: r["speed_ms"])
     return RefinedFold(critical_speed_ms=0.5 * (lo + hi),
                        frequency_hz=lowest["classification"]["frequency_hz"],
-                       mode=None if fold_point is None else fold_point.mode, converged=True,
+                       mode=None if fold_point is None else fold_point.mode,
+                       status=Status.FOUND,
                        message="bisection on short runs started on the predicted cycles",
                        settings=settings, fold_speed_ms=fold, tolerance_ms=0.5 * (hi - lo),
                        bracket_ms=(lo, hi), runs=tuple(runs))
