@@ -119,7 +119,7 @@ def stability_chart_command(
         table.add_column(col, overflow="fold")
     for r in result.rows():
         table.add_row(str(r["case"]), r["label"], _fmt(r["tan_gamma_e"], ".3f"),
-                      *[_fmt(r[f"{m}_kmh"]) if r[f"{m}_status"] == "ok"
+                      *[_fmt(r[f"{m}_kmh"]) if r[f"{m}_status"] == "found"
                         else f"{_fmt(r[f'{m}_kmh'])} ({r[f'{m}_status']})"
                         for m in result.methods])
     console.print(table)

@@ -14,12 +14,12 @@ from matplotlib.figure import Figure
 
 from .figure import subplots
 
-#: how each non-ok status is marked: (marker, colour, legend text)
+#: how each status other than ``found`` is marked: (marker, colour, legend text)
 FAILURE_MARKS = {
     "error": ("X", "C3", "failed (exception)"),
     "not_converged": ("o", "C1", "not converged"),
-    "stable": ("^", "C2", "stable up to v_max"),
-    "unstable": ("v", "C4", "unstable at v_min"),
+    "stable_in_range": ("^", "C2", "stable up to v_max"),
+    "unstable_at_v_min": ("v", "C4", "unstable at v_min"),
 }
 
 
@@ -69,7 +69,7 @@ def plot_sweep(result, title: str = "") -> Figure:
         raise ValueError(f"--plot: draws 1-D and 2-D sweeps, this one has {ndim} parameters")
     speed = result.grid("critical_speed_ms") * 3.6
     status = result.status_grid()
-    ok = status == "ok"
+    ok = status == "found"
     if ndim == 1:
         fig, ax = subplots(figsize=(7.5, 4.8), dpi=130, layout="constrained")
         fx, xlabel = scale_of(result.axes[0].key, result.axes[0].values)
@@ -157,7 +157,7 @@ def plot_optimisation(result, title: str = "") -> Figure:
     hist = result.history
     fig, axes = subplots(1, 2, figsize=(13, 5), dpi=130, layout="constrained")
     ev = np.array([r["index"] for r in hist])
-    v = np.array([np.nan if r.get("critical_speed_ms") is None or r["status"] != "ok"
+    v = np.array([np.nan if r.get("critical_speed_ms") is None or r["status"] != "found"
                   else r["critical_speed_ms"] * 3.6 for r in hist])
     best = np.array([np.nan if r.get("best_so_far_ms") is None else r["best_so_far_ms"] * 3.6
                      for r in hist])

@@ -275,10 +275,10 @@ class ChartResult:
         return out
 
     def failures(self) -> list[dict[str, Any]]:
-        """Points whose status is not ``ok`` (with their case label)."""
+        """Points whose status is not ``found`` (with their case label)."""
         return [{"label": c.label(), "method": m, **self.points[(c.index, m)]}
                 for c in self.cases for m in self.methods
-                if self.points[(c.index, m)].get("status") != "ok"]
+                if self.points[(c.index, m)].get("status") != "found"]
 
     def to_dict(self) -> dict[str, Any]:
         return {"study": "stability-chart", "model": self.model, "methods": list(self.methods),

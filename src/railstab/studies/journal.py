@@ -30,6 +30,10 @@ try:  # POSIX; elsewhere the journal is not locked
 except ImportError:  # pragma: no cover
     fcntl = None  # type: ignore[assignment]
 
+#: the study statuses of journals written before the one status vocabulary of every result
+#: (:class:`railstab.analysis.status.Status`), read back in its words
+LEGACY_STATUS = {"ok": "found", "stable": "stable_in_range", "unstable": "unstable_at_v_min"}
+
 
 def _plain(obj: Any) -> Any:
     if hasattr(obj, "tolist"):
@@ -143,6 +147,8 @@ class Journal:
                 raise ValueError(f"--resume: {self.path}: line {n} is not valid JSON") from None
             if not isinstance(row, dict):
                 raise ValueError(f"--resume: {self.path}: line {n} is not a point")
+            if row.get("status") in LEGACY_STATUS:
+                row["status"] = LEGACY_STATUS[row["status"]]
             rows.append(row)
         return rows
 

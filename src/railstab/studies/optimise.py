@@ -77,9 +77,9 @@ class Design:
 
 def objective_value(row: dict[str, Any], v_max: float) -> float:
     """-V of a row (see the module docstring for failed and stable points)."""
-    if row["status"] == "ok":
+    if row["status"] == "found":
         return -float(row["critical_speed_ms"])
-    if row["status"] == "stable":
+    if row["status"] == "stable_in_range":
         return -float(v_max)
     return 0.0
 

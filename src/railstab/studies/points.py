@@ -6,12 +6,14 @@ loop give the same numbers. It never raises for a failing point: an exception, a
 non-converged iteration or a range without a crossing are recorded in the row (``status``
 and ``message``) and the study goes on.
 
-``status`` is one of
+``status`` is the result's own :class:`~railstab.analysis.status.Status` — the same words for
+every method, never read from its message — or ``error``:
 
-- ``ok``: critical speed found, converged;
-- ``not_converged``: found, but the method's iteration did not converge (see message);
-- ``stable``: no instability up to ``v_max`` (``critical_speed_ms`` empty);
-- ``unstable``: already unstable at ``v_min`` (``critical_speed_ms`` empty);
+- ``found``: critical speed found, converged;
+- ``stable_in_range``: no instability up to ``v_max`` (``critical_speed_ms`` empty);
+- ``unstable_at_v_min``: already unstable at ``v_min`` (``critical_speed_ms`` empty);
+- ``not_converged``: the method's search or iteration did not converge (see ``message``;
+  ``critical_speed_ms`` holds the best estimate where the method has one);
 - ``error``: the evaluation raised (exception type and message in ``message``).
 
 Setting the environment variable ``RAILSTAB_STUDY_TRACE`` to a file path (in the process
@@ -31,10 +33,11 @@ from typing import Any
 import numpy as np
 
 from ..analysis.linear.critical import V_MAX, V_MIN
+from ..analysis.status import ERROR, STUDY_STATUSES
 from ..records import finite_or_none
 
 METHODS = ("linear", "quasilinear", "fold", "nonlinear")
-STATUSES = ("ok", "not_converged", "stable", "unstable", "error")
+STATUSES = STUDY_STATUSES
 KMH = 3.6
 #: speed range [m/s] of the linear and quasilinear searches unless given (those of the
 #: analysis functions)
@@ -177,17 +180,6 @@ def _trace(task: PointTask) -> None:
         os.close(fd)
 
 
-def _status(speed: float | None, converged: bool, message: str) -> str:
-    if speed is not None:
-        return "ok" if converged else "not_converged"
-    text = message.lower()
-    if "already unstable" in text or "unstable down to" in text or "already hunting" in text:
-        return "unstable"
-    if "stable up to" in text or "no sustained hunting" in text:
-        return "stable" if converged else "not_converged"
-    return "not_converged"
-
-
 def _tol(method: Method, name: str) -> dict[str, float]:
     return {} if method.speed_tol is None else {name: float(method.speed_tol)}
 
@@ -259,12 +251,12 @@ def evaluate_point(task: PointTask) -> dict[str, Any]:
         result, extras = _compute(model, task.method)
         out = {"critical_speed_ms": finite_or_none(result.critical_speed_ms),
                "frequency_hz": finite_or_none(result.frequency_hz),
-               "converged": bool(result.converged), "message": result.message, **extras}
-        out["status"] = _status(out["critical_speed_ms"], out["converged"], out["message"])
+               "converged": bool(result.converged), "status": result.status.value,
+               "message": result.message, **extras}
     except Exception as exc:  # noqa: BLE001  (a failing point is recorded, not raised)
         text = str(exc).strip().splitlines()
         out = {"critical_speed_ms": None, "frequency_hz": None, "converged": False,
-               "status": "error",
+               "status": ERROR,
                "message": f"{type(exc).__name__}: {text[0] if text else ''}".strip()}
     v = out["critical_speed_ms"]
     row = {"index": task.index, "critical_speed_ms": v,

@@ -246,7 +246,7 @@ def _entry(par: Parameter, h: float, v0: float | None, plus: dict[str, Any],
     e = {"key": par.key, "group": par.group, "kind": par.kind, "nominal": par.nominal,
          "n_parameters": len(par.paths), "v_plus_ms": vp, "v_minus_ms": vm,
          "sensitivity": None, "s_plus": None, "s_minus": None}
-    bad = [r for r in (plus, minus) if r.get("status") != "ok"]
+    bad = [r for r in (plus, minus) if r.get("status") != "found"]
     if v0 is None:
         e["status"], e["message"] = "error", "no nominal critical speed"
         return e
@@ -256,7 +256,7 @@ def _entry(par: Parameter, h: float, v0: float | None, plus: dict[str, Any],
         e["s_plus"] = (vp - v0) / (h * v0)
     if vm is not None:
         e["s_minus"] = (v0 - vm) / (h * v0)
-    e["status"] = "ok" if not bad else bad[0]["status"]
+    e["status"] = "found" if not bad else bad[0]["status"]
     e["message"] = "; ".join(f"{'+' if r is plus else '-'}{h:g}: {r['message']}" for r in bad)
     return e
 
@@ -334,7 +334,7 @@ def sensitivity(model: Any, method: str | Method = "quasilinear", amplitude: flo
 
             run_tasks(ex, evaluate_point, todo, on_result)
     nominal = done[0]
-    v0 = nominal.get("critical_speed_ms") if nominal.get("status") in ("ok",
+    v0 = nominal.get("critical_speed_ms") if nominal.get("status") in ("found",
                                                                         "not_converged") else None
     entries = tuple(_entry(par, h, v0, done[2 * j + 1], done[2 * j + 2])
                     for j, par in enumerate(pars))

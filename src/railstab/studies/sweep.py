@@ -129,8 +129,8 @@ class SweepResult:
         return np.array([p["status"] for p in self.points], dtype=object).reshape(self.shape)
 
     def failures(self) -> list[dict[str, Any]]:
-        """Rows whose status is not ``ok``."""
-        return [r for r in self.rows() if r["status"] != "ok"]
+        """Rows whose status is not ``found``."""
+        return [r for r in self.rows() if r["status"] != "found"]
 
     def _extras(self) -> list[str]:
         known = {"index", "values", *RESULT_COLUMNS, *VOLATILE}
