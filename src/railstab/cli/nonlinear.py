@@ -277,8 +277,8 @@ def nonlinear_critical_cli(vehicle, search: str, perturbation_text: str | None,
     lin = result.settings.get("linear_critical_speed_ms")
     lin_text = f"; linear {lin:.2f} m/s" if lin else ""
     if result.critical_speed_ms is None:
-        typer.echo(f"{vehicle.name}: no nonlinear critical speed found ({result.message})"
-                   f"{lin_text}")
+        typer.echo(f"{vehicle.name}: no nonlinear critical speed found, {result.status} "
+                   f"({result.message}){lin_text}")
         return
     amp = result.amplitude_m
     typer.echo(f"{vehicle.name}: nonlinear critical speed ({search}) "
@@ -286,7 +286,8 @@ def nonlinear_critical_cli(vehicle, search: str, perturbation_text: str | None,
                f"{result.critical_speed_kmh:.1f} km/h, "
                f"{result.frequency_hz or float('nan'):.3f} Hz, cycle amplitude "
                f"{(amp or float('nan')) * 1e3:.2f} mm, {len(result.runs)} runs "
-               f"(start {pert.amplitude * 1e3:g} mm, {pert.shape}){lin_text}")
+               f"(start {pert.amplitude * 1e3:g} mm, {pert.shape}){lin_text}"
+               + ("" if result.converged else f"; NOT CONVERGED ({result.status})"))
 
 
 @app.command()

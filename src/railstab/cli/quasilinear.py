@@ -64,9 +64,11 @@ def quasilinear_critical_cli(vehicle, amplitude_m: float | None, json_: bool,
     where = ("automatic (fold of the branch)" if amplitude_m is None
              else f"at A = {amplitude_m * 1e3:g} mm")
     if result.critical_speed_ms is None:
-        typer.echo(f"{vehicle.name}: no quasilinear critical speed, {where} ({result.message})")
+        typer.echo(f"{vehicle.name}: no quasilinear critical speed, {where}: {result.status} "
+                   f"({result.message})")
         return
-    status = "converged" if result.converged else f"NOT CONVERGED: {result.message}"
+    status = str(result.status) if result.converged else \
+        f"NOT CONVERGED ({result.status}): {result.message}"
     typer.echo(f"{vehicle.name}: quasilinear critical speed, {where}: "
                f"{result.critical_speed_ms:.2f} m/s = {result.critical_speed_kmh:.1f} km/h, "
                f"{result.frequency_hz:.3f} Hz, {status}")
@@ -78,7 +80,7 @@ def quasilinear_critical_cli(vehicle, amplitude_m: float | None, json_: bool,
                        f"({rule.amplitude_m * 1e3:.3g} mm): {rule.critical_speed_kmh:.1f} km/h")
         elif rule is not None:
             typer.echo(f"  seed paper's rule, A = the flange clearance "
-                       f"({rule.amplitude_m * 1e3:.3g} mm): {rule.message}")
+                       f"({rule.amplitude_m * 1e3:.3g} mm): {rule.status} ({rule.message})")
 
 
 def quasilinear_bifurcation_cli(vehicle, amps: np.ndarray, plot: Path | None,

@@ -197,7 +197,8 @@ def critical(
         echo_json(result.to_dict())
         return
     if result.critical_speed_ms is None:
-        typer.echo(f"{vehicle.name}: no linear critical speed found ({result.message})")
+        typer.echo(f"{vehicle.name}: no linear critical speed found, {result.status} "
+                   f"({result.message})")
         return
     typer.echo(f"{vehicle.name}: linear critical speed {result.critical_speed_ms:.2f} m/s "
                f"= {result.critical_speed_kmh:.1f} km/h, {result.frequency_hz:.3f} Hz, "

@@ -25,6 +25,7 @@ from typing import Any
 
 import numpy as np
 
+from ..analysis.status import Status
 from ..records import write_text
 from ..studies.journal import canonical_json, fingerprint
 from ..studies.keys import base_parameters
@@ -174,12 +175,14 @@ def flatten(params: Any, prefix: str = "") -> list[tuple[str, Any]]:
     return rows
 
 
-def _speed_row(name: str, definition: str, v: float | None, f: float | None, ok: bool | None,
-               message: str) -> list[Any]:
-    status = H.Raw('<span class="ok">yes</span>' if ok else '<span class="bad">no</span>') \
-        if ok is not None else "–"
+def _speed_row(name: str, definition: str, v: float | None, f: float | None,
+               status: Status | None, message: str) -> list[Any]:
+    """One row of the critical-speed table; its ``status`` (the result's
+    :class:`~railstab.analysis.status.Status`) marked good when it is a verdict."""
+    shown = "–" if status is None else H.Raw(
+        f'<span class="{"ok" if status.converged else "bad"}">{H.esc(status.value)}</span>')
     return [name, definition, None if v is None else round(v * 3.6, 1),
-            None if v is None else round(v, 2), None if f is None else round(f, 3), status,
+            None if v is None else round(v, 2), None if f is None else round(f, 3), shown,
             message]
 
 
@@ -195,35 +198,34 @@ def render(data: ReportData, figures: dict[str, Path]) -> str:
     lin, ql, br, nl = data.linear, data.quasilinear, data.branch, data.nonlinear
     speeds = [
         _speed_row("linear", "Hopf point of the Taylor-linearised model", lin.critical_speed_ms,
-                   lin.frequency_hz, lin.converged, lin.message),
+                   lin.frequency_hz, lin.status, lin.message),
     ]
     if ql.branch_kind is not None or ql.seed_rule is not None:  # the automatic result
         at = "" if ql.amplitude_m is None else f" at A = {ql.amplitude_m * 1e3:.3g} mm"
         speeds.append(_speed_row(f"quasilinear ({ql.branch_kind or 'automatic'})",
                                  ql.definition, ql.critical_speed_ms, ql.frequency_hz,
-                                 ql.converged, ql.message + at))
+                                 ql.status, ql.message + at))
         rule = ql.seed_rule
         if rule is not None:
             speeds.append(_speed_row(
                 f"quasilinear, A = {rule.amplitude_m * 1e3:.3g} mm",
                 "the seed paper's rule: zero damping of the quasilinear cycle at A = the flange "
                 "clearance (real profiles: the flange-contact displacement)",
-                rule.critical_speed_ms, rule.frequency_hz, rule.converged, rule.message))
+                rule.critical_speed_ms, rule.frequency_hz, rule.status, rule.message))
     else:
+        fold = br.fold()
         speeds += [
             _speed_row(f"quasilinear, A = {ql.amplitude_m * 1e3:g} mm",
                        "zero damping of the quasilinear cycle at amplitude A",
-                       ql.critical_speed_ms, ql.frequency_hz, ql.converged, ql.message),
+                       ql.critical_speed_ms, ql.frequency_hz, ql.status, ql.message),
             _speed_row("quasilinear fold", "lowest speed of the quasilinear limit-cycle branch "
                        "(estimate of the nonlinear critical speed)", br.fold_speed_ms,
                        None if br.fold_index is None else float(br.frequencies[br.fold_index]),
-                       None if br.fold_index is None else bool(br.converged[br.fold_index]),
-                       "" if br.fold_index is None
-                       else f"at A = {br.fold_amplitude_m * 1e3:.2f} mm")]
+                       fold.status, fold.message)]
     if nl is not None:
         speeds.append(_speed_row("nonlinear", "lowest speed with sustained hunting (bisection "
                                  "on time integrations from the hunting mode)",
-                                 nl.critical_speed_ms, nl.frequency_hz, nl.converged,
+                                 nl.critical_speed_ms, nl.frequency_hz, nl.status,
                                  nl.message))
     else:
         speeds.append(["nonlinear", "time integration", None, None, None, "–",
@@ -233,7 +235,7 @@ def render(data: ReportData, figures: dict[str, Path]) -> str:
             f'{H.esc(p.get("source", ""))}<br>created {H.esc(data.created)} · inputs SHA-256 '
             f'<span class="mono">{H.esc(data.input_hash)}</span></p>',
             "<h2>Critical speeds</h2>",
-            H.table(["method", "definition", "V [km/h]", "V [m/s]", "f [Hz]", "converged",
+            H.table(["method", "definition", "V [km/h]", "V [m/s]", "f [Hz]", "status",
                      "message"], speeds)]
     if nl is not None and nl.runs:
         runs = [[r.get("speed_ms"), "hunting" if r.get("hunting") else "decaying",
@@ -257,10 +259,10 @@ def render(data: ReportData, figures: dict[str, Path]) -> str:
              H.figure(figures["branch"], "Limit-cycle branch A(V) of the quasilinear method: "
                       "stable cycles solid, unstable dashed; its fold estimates the nonlinear "
                       "critical speed.", "bifurcation diagram", narrow=True),
-             H.table(["A [mm]", "V [km/h]", "f [Hz]", "cycle", "converged"],
+             H.table(["A [mm]", "V [km/h]", "f [Hz]", "cycle", "converged", "status"],
                      [[r["amplitude_mm"], None if r["speed_kmh"] is None
                        else round(r["speed_kmh"], 1), r["frequency_hz"],
-                       "stable" if r["stable"] else "unstable", r["converged"]]
+                       "stable" if r["stable"] else "unstable", r["converged"], r["status"]]
                       for r in br.rows()]),
              "<h2>Convergence of the quasilinear iteration</h2>"]
     if "convergence" in figures:
