@@ -70,11 +70,11 @@ def test_stable_in_range_and_hunting_at_v_min(bogie10):
     quiet = bisection(bogie10, 10.0, 30.0, Perturbation(0.012), tol=1.0,
                       executor=SerialExecutor())
     assert quiet.critical_speed_ms is None and quiet.converged
-    assert "no sustained hunting" in quiet.message
+    assert quiet.status == "stable_in_range"
     loud = bisection(bogie10, 60.0, 80.0, Perturbation(0.012), tol=1.0,
                      executor=SerialExecutor())
     assert loud.critical_speed_ms is None and not loud.converged
-    assert "already hunting" in loud.message
+    assert loud.status == "unstable_at_v_min"
 
 
 def test_bifurcation_shows_coexisting_branches(bogie10):

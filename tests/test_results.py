@@ -22,7 +22,7 @@ from railstab.numerics.executors import SerialExecutor
 from railstab.vehicle.load import load
 
 COMMON = ["method", "definition", "critical_speed_ms", "critical_speed_kmh", "frequency_hz",
-          "mode", "converged", "message", "settings"]
+          "mode", "status", "converged", "message", "settings"]
 
 
 @pytest.fixture(scope="module")
@@ -50,7 +50,7 @@ def test_one_shape(results, name):
     assert isinstance(r, CriticalSpeedResult)
     d = json.loads(json.dumps(r.to_dict(), default=str))
     assert list(d)[:len(COMMON)] == COMMON
-    assert r.converged and r.critical_speed_ms is not None
+    assert r.status == "found" and r.converged and r.critical_speed_ms is not None
     assert d["critical_speed_kmh"] == pytest.approx(3.6 * d["critical_speed_ms"], rel=1e-12)
     assert d["frequency_hz"] > 0.0 and d["mode"]["frequency_hz"] > 0.0
     assert len(d["definition"].split()) >= 8  # a sentence, not a label

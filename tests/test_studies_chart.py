@@ -38,7 +38,7 @@ def test_chart_api_equals_the_analyses():
     assert [r["inclination"] for r in rows] == [1.0 / 40.0, 1.0 / 20.0]
     for row in rows:
         lin, ql, tan_gamma = _direct(row["inclination"])
-        assert row["linear_status"] == row["quasilinear_status"] == "ok"
+        assert row["linear_status"] == row["quasilinear_status"] == "found"
         assert row["linear_kmh"] == pytest.approx(lin, rel=1e-9)
         assert row["quasilinear_kmh"] == pytest.approx(ql, rel=1e-9)
         assert row["tan_gamma_e"] == pytest.approx(tan_gamma, rel=1e-12)

@@ -39,4 +39,4 @@ def test_dask_client_and_address_match_the_plain_loop(cluster, tmp_path):
     import os
 
     assert os.getpid() not in {p["pid"] for p in on_client.points}
-    assert all(r["status"] == "ok" for r in loop.rows())
+    assert all(r["status"] == "found" for r in loop.rows())

@@ -71,7 +71,7 @@ def test_restrained_wheelset_matches_the_closed_form(wheelset):
     got = {e["key"]: e for e in wheelset.entries}
     for key, value in expected.items():
         # central difference with h = 1 %: truncation error O(h²) ~ 1e-3 on S ~ 1
-        assert got[key]["status"] == "ok"
+        assert got[key]["status"] == "found"
         assert got[key]["sensitivity"] == pytest.approx(value, abs=2e-3), key
     # the ranking is by |S|
     ranked = [abs(r["sensitivity"]) for r in wheelset.rows()]

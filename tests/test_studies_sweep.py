@@ -33,7 +33,7 @@ def test_serial_sweep_equals_direct_calls(serial):
         model = load("bogie6", [f"springs.primary_ws1.stiffness=[{kx!r}, {ky!r}, 0.0]",
                                 f"springs.primary_ws2.stiffness=[{kx!r}, {ky!r}, 0.0]"])
         direct = quasilinear_critical_speed(model, 0.005)
-        assert row["status"] == "ok"
+        assert row["status"] == "found"
         assert row["critical_speed_ms"] == direct.critical_speed_ms
         assert row["frequency_hz"] == direct.frequency_hz
     # the grid is the product, the last key fastest
@@ -55,7 +55,7 @@ def test_failing_point_is_recorded_and_the_sweep_goes_on(tmp_path):
     res = sweep("bogie6", {"contact.table_half_width": [0.002, 0.02, 0.03]}, "quasilinear",
                 0.005, executor="serial", output=out)
     status = [r["status"] for r in res.rows()]
-    assert status == ["error", "ok", "ok"]
+    assert status == ["error", "found", "found"]
     assert "exceeds the contact table" in res.rows()[0]["message"]
     assert res.rows()[0]["critical_speed_ms"] is None
     assert out.read_text().count("\n") == 4  # header + 3 rows
@@ -67,7 +67,7 @@ def test_non_converged_and_stable_points_say_so():
                 executor="serial", overrides=["contact.poisson_ratio=1e-9"], v_max=400.0)
     # Wickens (2003, ch. 3), the restrained wheelset's closed form: a very stiff lateral spring
     # makes the denominator of Vc² negative, so there is no Hopf point
-    assert [r["status"] for r in res.rows()] == ["ok", "stable"]
+    assert [r["status"] for r in res.rows()] == ["found", "stable_in_range"]
 
 
 @pytest.mark.parametrize("grid,match", [
@@ -126,7 +126,7 @@ def test_fold_and_nonlinear_sweeps_agree():
     grid = {"contact.friction": [0.3]}
     fold = sweep("bogie6", grid, "fold", executor="serial")
     nonlinear = sweep("bogie6", grid, "nonlinear", executor="serial", nonlinear_tol=0.5)
-    assert fold.rows()[0]["status"] == nonlinear.rows()[0]["status"] == "ok"
+    assert fold.rows()[0]["status"] == nonlinear.rows()[0]["status"] == "found"
     v_fold = fold.rows()[0]["critical_speed_ms"]
     v_nl = nonlinear.rows()[0]["critical_speed_ms"]
     assert abs(v_fold - v_nl) / v_nl < 0.02
