@@ -48,7 +48,7 @@ def test_sweep_command_writes_what_the_api_computes(cli, tmp_path):
                             "--method", "linear", "--executor", "serial", "-o", str(out),
                             "--plot", str(fig))
     assert code == 0, err
-    assert "3 ok" in stdout
+    assert "3 found" in stdout
     rows = list(csv.DictReader(out.open()))
     api = sweep("wickens", {"contact.conicity": [0.1, 0.2, 0.3]}, "linear", executor="serial")
     assert [float(r["critical_speed_ms"]) for r in rows] == [r["critical_speed_ms"]
