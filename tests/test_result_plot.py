@@ -16,6 +16,7 @@ import pytest
 from matplotlib.figure import Figure
 
 import railstab
+from railstab.analysis.status import PointStatus, Status
 from railstab.units import KMH
 
 
@@ -109,13 +110,13 @@ def test_nonlinear_and_refined_critical_speed_plots_show_the_runs_and_bracket():
     from railstab.analysis.quasilinear.refine import RefinedFold
 
     runs = _runs([40.0, 60.0, 50.0, 45.0], [False, True, True, False])
-    nonlinear = NonlinearCriticalSpeed(critical_speed_ms=47.5, converged=True, message="m",
+    nonlinear = NonlinearCriticalSpeed(critical_speed_ms=47.5, status=Status.FOUND, message="m",
                                        tolerance_ms=2.5, bracket_ms=(45.0, 50.0), runs=runs)
     refine_runs = tuple({"speed_ms": r["speed_ms"], "hunting": r["hunting"],
                          "start_amplitude_m": 0.003,
                          "classification": {"kind": r["kind"], "amplitude_m": r["amplitude_m"]}}
                         for r in runs)
-    refined = RefinedFold(critical_speed_ms=47.5, converged=True, message="m",
+    refined = RefinedFold(critical_speed_ms=47.5, status=Status.FOUND, message="m",
                           bracket_ms=(45.0, 50.0), runs=refine_runs)
     for result in (nonlinear, refined):
         ax = result.plot().axes[0]
@@ -200,7 +201,8 @@ def _point(history, speed=60.0):
     from railstab.analysis.quasilinear.point import QuasilinearPoint
 
     return QuasilinearPoint(speed=speed, amplitude=0.003, mode=None, iterations=len(history),
-                            converged=True, history=tuple(history), reference_wheelset="w1",
+                            status=PointStatus.CONVERGED, history=tuple(history),
+                            reference_wheelset="w1",
                             stiffness=np.zeros((1, 1)), damping=np.zeros((1, 1)), motion=None)
 
 
@@ -229,7 +231,7 @@ def test_quasilinear_branch_and_critical_speed_plots_draw_the_branch():
 
     branch = _branch()
     for fig in (branch.plot(linear_speed_ms=60.0),
-                QuasilinearCriticalSpeed(critical_speed_ms=50.0, converged=True, message="m",
+                QuasilinearCriticalSpeed(critical_speed_ms=50.0, status=Status.FOUND, message="m",
                                          branch=branch).plot(linear_speed_ms=60.0)):
         ax = fig.axes[0]
         np.testing.assert_allclose(ax.lines[0].get_xdata(), branch.speeds * KMH)
@@ -241,11 +243,12 @@ def test_quasilinear_branch_and_critical_speed_plots_draw_the_branch():
     # at one amplitude there is no branch: the point's convergence instead
     history = [{"iteration": 0, "eigenvalue": [0.0, 12.0], "speed_ms": 50.0,
                 "frequency_hz": 2.0, "residual": 1e-9}]
-    one = QuasilinearCriticalSpeed(critical_speed_ms=50.0, converged=True, message="m",
+    one = QuasilinearCriticalSpeed(critical_speed_ms=50.0, status=Status.FOUND, message="m",
                                    point=_point(history, 50.0))
     assert one.plot().axes[1].get_ylabel() == "frequency [Hz]"
     with pytest.raises(ValueError, match="point: None"):
-        QuasilinearCriticalSpeed(critical_speed_ms=None, converged=False, message="m").plot()
+        QuasilinearCriticalSpeed(critical_speed_ms=None, status=Status.NOT_CONVERGED,
+                                 message="m").plot()
 
 
 # ------------------------------------------------------------------------------ geometry
