@@ -51,11 +51,11 @@ from railstab.numerics.rk_tableau import (
     SAFE,
     STEP_TOO_SMALL,
     UROUND,
-    _comb,
-    _dense,
-    _error_norm,
-    _first_bad,
-    _scaled_norms,
+    comb,
+    dense,
+    error_norm,
+    first_bad,
+    scaled_norms,
 )
 
 #: the right-hand side ``rhs(t, y, params, dydt)``, bound by the loader before the first call
@@ -74,16 +74,16 @@ def dopri5(params, y0, t0, dt_out, n_out, rtol, atol, h_max, h_init, max_steps, 
     n_done, n_steps, n_rej, n_attempt, t = 1, 0, 0, 0, t0
     rhs(t, y, params, k1)
     n_rhs = 1
-    bad = _first_bad(k1, np.full(n, np.inf))
+    bad = first_bad(k1, np.full(n, np.inf))
     status = DIVERGED if bad >= 0 else OK
     h = min(h_init, h_max)
     if status == OK and h <= 0.0:  # starting step (HNW I, II.4)
-        d0, d1, _ = _scaled_norms(y, k1, k1, 1.0, rtol, atol)
+        d0, d1, _ = scaled_norms(y, k1, k1, 1.0, rtol, atol)
         h0 = min(0.01 * d0 / d1 if (d0 > 1e-10 and d1 > 1e-10) else 1e-6, h_max)
-        _comb(yt, y, h0, 1.0, k1, 0.0, k1, 0.0, k1, 0.0, k1, 0.0, k1)
+        comb(yt, y, h0, 1.0, k1, 0.0, k1, 0.0, k1, 0.0, k1, 0.0, k1)
         rhs(t + h0, yt, params, k2)
         n_rhs += 1
-        _, _, d2 = _scaled_norms(y, k1, k2, h0, rtol, atol)
+        _, _, d2 = scaled_norms(y, k1, k2, h0, rtol, atol)
         der = max(d1, d2)
         h1 = (0.01 / der) ** 0.2 if der > 1e-15 else max(1e-6, 1e-3 * h0)
         h = min(100.0 * h0, h1, h_max)
@@ -102,21 +102,21 @@ def dopri5(params, y0, t0, dt_out, n_out, rtol, atol, h_max, h_init, max_steps, 
         if last:
             h = t_last - t
         n_attempt += 1
-        _comb(yt, y, h, A21, k1, 0.0, k1, 0.0, k1, 0.0, k1, 0.0, k1)
+        comb(yt, y, h, A21, k1, 0.0, k1, 0.0, k1, 0.0, k1, 0.0, k1)
         rhs(t + C2 * h, yt, params, k2)
-        _comb(yt, y, h, A31, k1, A32, k2, 0.0, k1, 0.0, k1, 0.0, k1)
+        comb(yt, y, h, A31, k1, A32, k2, 0.0, k1, 0.0, k1, 0.0, k1)
         rhs(t + C3 * h, yt, params, k3)
-        _comb(yt, y, h, A41, k1, A42, k2, A43, k3, 0.0, k1, 0.0, k1)
+        comb(yt, y, h, A41, k1, A42, k2, A43, k3, 0.0, k1, 0.0, k1)
         rhs(t + C4 * h, yt, params, k4)
-        _comb(yt, y, h, A51, k1, A52, k2, A53, k3, A54, k4, 0.0, k1)
+        comb(yt, y, h, A51, k1, A52, k2, A53, k3, A54, k4, 0.0, k1)
         rhs(t + C5 * h, yt, params, k5)
-        _comb(yt, y, h, A61, k1, A62, k2, A63, k3, A64, k4, A65, k5)
+        comb(yt, y, h, A61, k1, A62, k2, A63, k3, A64, k4, A65, k5)
         rhs(t + h, yt, params, k6)
-        _comb(ynew, y, h, A71, k1, A73, k3, A74, k4, A75, k5, A76, k6)
+        comb(ynew, y, h, A71, k1, A73, k3, A74, k4, A75, k5, A76, k6)
         t_new = t_last if last else t + h
         rhs(t_new, ynew, params, k7)
         n_rhs += 6
-        err = _error_norm(h, y, ynew, k1, k3, k4, k5, k6, k7, rtol, atol)
+        err = error_norm(h, y, ynew, k1, k3, k4, k5, k6, k7, rtol, atol)
         if not math.isfinite(err):  # overflow or NaN inside the step: retry much smaller
             nonfinite, rejected = True, True
             n_rej += 1
@@ -127,13 +127,13 @@ def dopri5(params, y0, t0, dt_out, n_out, rtol, atol, h_max, h_init, max_steps, 
         fac = max(1.0 / FAC_MAX, min(1.0 / FAC_MIN, fac11 / facold**BETA / SAFE))
         h_new = h / fac  # PI (Lund-stabilised) control, HNW I, II.4 and code DOPRI5
         if err <= 1.0:
-            bad = _first_bad(ynew, bound)
+            bad = first_bad(ynew, bound)
             if bad >= 0:
                 status = DIVERGED
                 break
             facold = max(err, 1e-4)
             n_steps += 1
-            n_done = _dense(ts, ys, n_done, n_out, t0, dt_out, t, h, t_new, y, ynew,
+            n_done = dense(ts, ys, n_done, n_out, t0, dt_out, t, h, t_new, y, ynew,
                             k1, k3, k4, k5, k6, k7, r)
             info[1] = n_done
             y, ynew = ynew, y
@@ -170,14 +170,14 @@ def rk4(params, y0, t0, dt_out, n_out, n_sub, max_steps, bound, info):
                 break
             t = t0 + (n_done - 1) * dt_out + j * h  # no accumulated round-off in t
             rhs(t, y, params, k1)
-            _comb(yt, y, 0.5 * h, 1.0, k1, 0.0, k1, 0.0, k1, 0.0, k1, 0.0, k1)
+            comb(yt, y, 0.5 * h, 1.0, k1, 0.0, k1, 0.0, k1, 0.0, k1, 0.0, k1)
             rhs(t + 0.5 * h, yt, params, k2)
-            _comb(yt, y, 0.5 * h, 1.0, k2, 0.0, k1, 0.0, k1, 0.0, k1, 0.0, k1)
+            comb(yt, y, 0.5 * h, 1.0, k2, 0.0, k1, 0.0, k1, 0.0, k1, 0.0, k1)
             rhs(t + 0.5 * h, yt, params, k3)
-            _comb(yt, y, h, 1.0, k3, 0.0, k1, 0.0, k1, 0.0, k1, 0.0, k1)
+            comb(yt, y, h, 1.0, k3, 0.0, k1, 0.0, k1, 0.0, k1, 0.0, k1)
             rhs(t + h, yt, params, k4)
-            _comb(yt, y, h / 6.0, 1.0, k1, 2.0, k2, 2.0, k3, 1.0, k4, 0.0, k1)
-            bad = _first_bad(yt, bound)
+            comb(yt, y, h / 6.0, 1.0, k1, 2.0, k2, 2.0, k3, 1.0, k4, 0.0, k1)
+            bad = first_bad(yt, bound)
             if bad >= 0:
                 status = DIVERGED
                 break

@@ -38,7 +38,7 @@ UROUND = 2.3e-16
 
 # Model-independent pieces: cached on disk (no dispatcher in their types), compiled once.
 @njit(cache=True)
-def _first_bad(y, bound):
+def first_bad(y, bound):
     """Index of the first component that is non-finite or beyond its bound, else -1."""
     for i in range(y.size):
         if not (abs(y[i]) <= bound[i]):  # also catches NaN
@@ -47,14 +47,14 @@ def _first_bad(y, bound):
 
 
 @njit(cache=True)
-def _comb(out, y, h, c1, k1, c2, k2, c3, k3, c4, k4, c5, k5):
+def comb(out, y, h, c1, k1, c2, k2, c3, k3, c4, k4, c5, k5):
     """``out = y + h (c1 k1 + ... + c5 k5)``."""
     for i in range(y.size):
         out[i] = y[i] + h * (c1 * k1[i] + c2 * k2[i] + c3 * k3[i] + c4 * k4[i] + c5 * k5[i])
 
 
 @njit(cache=True)
-def _error_norm(h, y, ynew, k1, k3, k4, k5, k6, k7, rtol, atol):
+def error_norm(h, y, ynew, k1, k3, k4, k5, k6, k7, rtol, atol):
     """RMS of the embedded error estimate scaled by ``atol + rtol max(|y|, |y_new|)``."""
     err = 0.0
     for i in range(y.size):
@@ -64,7 +64,7 @@ def _error_norm(h, y, ynew, k1, k3, k4, k5, k6, k7, rtol, atol):
 
 
 @njit(cache=True)
-def _scaled_norms(y, f0, f1, h0, rtol, atol):
+def scaled_norms(y, f0, f1, h0, rtol, atol):
     """Norms ``||y||``, ``||f0||``, ``||f1 - f0|| / h0`` of the starting-step estimate."""
     d0, d1, d2 = 0.0, 0.0, 0.0
     for i in range(y.size):
@@ -77,7 +77,7 @@ def _scaled_norms(y, f0, f1, h0, rtol, atol):
 
 
 @njit(cache=True)
-def _dense(ts, ys, n_done, n_out, t0, dt_out, t, h, t_new, y, ynew, k1, k3, k4, k5, k6, k7, r):
+def dense(ts, ys, n_done, n_out, t0, dt_out, t, h, t_new, y, ynew, k1, k3, k4, k5, k6, k7, r):
     """Write the samples in (t, t_new] from the order-4 continuous extension; new n_done."""
     if n_done >= n_out or t0 + n_done * dt_out > t_new:
         return n_done
