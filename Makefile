@@ -1,5 +1,6 @@
 # railstab — the two commands of the quick start: `make demo` and `make test` (the fast loop);
-# `make test-all` runs the whole suite (CI), `make lock` refreshes constraints.txt.
+# `make test-all` runs the whole suite (CI), `make docs` builds the documentation site with its
+# API reference into site/, `make lock` refreshes constraints.txt.
 PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
@@ -8,25 +9,25 @@ STAMP := $(VENV)/.installed
 CONSTRAINTS := constraints.txt
 LOCK_VENV := .lock-venv
 
-.PHONY: demo test test-all lint bench clean install lock
+.PHONY: demo test test-all lint docs bench clean install lock
 
 # the pinned install: every package (pip included) at its version in $(CONSTRAINTS)
 $(STAMP): pyproject.toml $(CONSTRAINTS)
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet -c $(CONSTRAINTS) --upgrade pip
-	$(BIN)/python -m pip install --quiet -c $(CONSTRAINTS) -e ".[dev]"
+	$(BIN)/python -m pip install --quiet -c $(CONSTRAINTS) -e ".[dev,docs]"
 	touch $(STAMP)
 
 install: $(STAMP)
 
-# refresh $(CONSTRAINTS): a fresh venv, the unpinned install of .[dev], its `pip freeze`
+# refresh $(CONSTRAINTS): a fresh venv, the unpinned install of .[dev,docs], its `pip freeze`
 # (pip included, railstab itself and the venv's own setuptools left out); then `make install`
 lock:
 	rm -rf $(LOCK_VENV)
 	$(PYTHON) -m venv $(LOCK_VENV)
 	$(LOCK_VENV)/bin/python -m pip install --quiet --upgrade pip
-	$(LOCK_VENV)/bin/python -m pip install --quiet -e ".[dev]"
-	{ echo "# Exact versions of everything pip installs for railstab[dev] (pip included), from"; \
+	$(LOCK_VENV)/bin/python -m pip install --quiet -e ".[dev,docs]"
+	{ echo "# Exact versions of everything pip installs for railstab[dev,docs] (pip included), from"; \
 	  echo "# \`pip freeze\` of a fresh venv; the Makefile's install step uses it (pip install -c)."; \
 	  echo "# Refresh with \`make lock\` (see README, Quick start)."; \
 	  $(LOCK_VENV)/bin/python -c "import platform as p; print('# made on Python', \
@@ -50,8 +51,14 @@ test: $(STAMP) lint
 test-all: $(STAMP) lint
 	$(BIN)/python -m pytest -n 2 tests
 
+# the documentation site (docs/*.md and the API reference generated from the docstrings, see
+# mkdocs.yml) into site/; --strict: any warning (a broken link, a docstring griffe cannot
+# parse) fails the build
+docs: $(STAMP)
+	$(BIN)/python -m mkdocs build --strict --quiet
+
 bench: $(STAMP)
 	for b in bench/*.py; do $(BIN)/python $$b || exit 1; done
 
 clean:
-	rm -rf $(VENV) $(LOCK_VENV) demo_output .pytest_cache
+	rm -rf $(VENV) $(LOCK_VENV) demo_output site .pytest_cache
