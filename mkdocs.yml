@@ -6,8 +6,12 @@ docs_dir: docs
 site_dir: site
 theme:
   name: mkdocs
+exclude_docs: |
+  hooks/
+hooks:
+  - docs/hooks/sphinx_roles.py
 validation:
-  omitted_files: warn
+  omitted_files: info
   absolute_links: warn
   unrecognized_links: warn
   anchors: warn
