@@ -88,7 +88,7 @@ def railstab_sweep(table: Path, spin: str, extra: list[str] | None = None,
     x0 = np.zeros(model.n_states)
     x0[iy] = 0.005
     if spin == "dynamic":
-        from railstab.analysis.nonlinear import relax_states
+        from railstab.analysis.curving import relax_states
 
         x0 = relax_states(model, x0)
     t0 = time.perf_counter()

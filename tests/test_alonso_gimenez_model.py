@@ -35,6 +35,7 @@ from railstab.vehicle.wheel_rail import (
     OUT_PHI_L,
     OUT_PHI_R,
 )
+from railstab.vehicle.wheel_rail_taylor import contact_jacobian
 
 P = ALONSO_GIMENEZ
 LAM, R0, B0, Q = P["conicity"], P["rolling_radius"], P["contact_half_distance"], P["wheel_load"]
@@ -65,7 +66,7 @@ def _wickens_terms() -> tuple[np.ndarray, np.ndarray]:
 
 
 def _taylor(model) -> tuple[np.ndarray, np.ndarray]:
-    return model.contact.taylor(V, model.wheelsets[0].wheel_loads)
+    return contact_jacobian(model.contact, V, model.wheelsets[0].wheel_loads)
 
 
 def _rel(a: np.ndarray, ref: np.ndarray) -> float:
@@ -176,7 +177,7 @@ def test_the_laws_share_the_linear_critical_speed(law):
 def test_figure_2_curves_are_kalker_and_saturate_at_mu_n():
     # Alonso & Giménez, figure 2: the linear curve is Kalker's f11 ξ, f22 η (Kalker 1990);
     # SHE is tangent to it at zero and saturates at μN (Shen, Hedrick & Elkins 1983)
-    from railstab.analysis.paper_tables import creep_curves
+    from railstab.validation.paper_tables import creep_curves
 
     Kw, _ = _wickens_terms()
     f22 = -Kw[0, 1] / 2.0
@@ -194,7 +195,7 @@ def test_figure_2_curves_are_kalker_and_saturate_at_mu_n():
 
 @pytest.mark.slow
 def test_figure_6_iteration_converges_from_the_taylor_start():
-    from railstab.analysis.paper_tables import convergence_point
+    from railstab.validation.paper_tables import convergence_point
 
     point = convergence_point("alonso_gimenez")
     residuals = [h["residual"] for h in point.history]
@@ -206,12 +207,12 @@ def test_figure_6_iteration_converges_from_the_taylor_start():
 def test_figures_are_figures():
     from matplotlib.figure import Figure
 
-    from railstab.analysis.paper_tables import convergence_point, creep_curves
     from railstab.plots.alonso_gimenez import (
         plot_creep_force_curves,
         plot_iteration,
         plot_paper_tables,
     )
+    from railstab.validation.paper_tables import convergence_point, creep_curves
 
     rows = [{"clearance_mm": 1.0, "paper_nonlinear_kmh": 136.5, "linear_kmh": 138.4,
              "nonlinear_kmh": None}]

@@ -24,7 +24,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from railstab.analysis.paper_tables import (
+from railstab.validation.paper_tables import (
     PAPER_CLEARANCES_M,
     PAPER_NEW_METHOD_KMH,
     PAPER_TIME_INTEGRATION_KMH,

@@ -1,34 +1,15 @@
-"""The package's architecture: imports point down the layers, no module takes another's private
-names.
+"""The package's architecture: imports point down the layers, no import cycle, no module takes
+another's private names.
 
-Layers of ``src/railstab``, top to bottom. A module may import from its own package and from any
-package below it; packages on the same line are siblings and do not import each other::
-
-    cli                      the command line: parse, call, print
-    report                   the HTML report
-    plots                    figures from computed results
-    io                       quantities with units on the command line
-    studies                  sweeps, sensitivities, optimisation over model parameters
-    analysis, validation     the three methods; the independent NumPy oracle
-    vehicle                  bodies, suspension elements, wheelsets -> the model; vehicle files
-    geometry, track          profiles, contact search, contact tables, conicity; track
-                             irregularities (spectra, realisations, measured records)
-    contact                  Hertz, Kalker, creep-force laws
-    numerics                 integrators, root finding, executors: no physics
-    units, _checks, records, limits
-                             unit tables, argument checks, JSON text, CSV and atomic output
-                             files, the size limits of the work accepted
-
-``io`` sits above ``studies`` because only the CLI parses units; vehicle files are read in the
-vehicle layer (``railstab.vehicle.load``), since the methods and the studies take any model
-argument, a file path included. The root ``railstab/__init__.py`` is a facade above every layer
-(and so is ``railstab/__main__.py``, ``python -m railstab``); from below, only ``__version__``
-may be taken from it.
+The layers (and the order of the parts of ``analysis``) are declared once, in
+:mod:`railstab._layers`; ``docs/architecture.md`` shows them in a table written from it by
+``tools/architecture_doc.py`` (checked here). Every import is checked, at module level and
+inside functions alike.
 
 Private names: a name with a leading underscore is used only in the module that defines it.
 No module of ``src``, ``tests`` or ``bench`` imports one from another module or reaches one as
-``module._name``. The private module ``_checks`` is the bottom layer itself and is imported as a
-module.
+``module._name``. The private modules ``_checks`` and ``_layers`` are in the bottom layer and
+are imported as modules.
 """
 
 from __future__ import annotations
@@ -38,26 +19,16 @@ from pathlib import Path
 
 import pytest
 
+from railstab import _layers
+
 REPO = Path(__file__).resolve().parents[1]
 SRC = REPO / "src"
 PACKAGE = SRC / "railstab"
 
-LAYERS: tuple[tuple[str, ...], ...] = (
-    ("cli",),
-    ("report",),
-    ("plots",),
-    ("io",),
-    ("studies",),
-    ("analysis", "validation"),
-    ("vehicle",),
-    ("geometry", "track"),
-    ("contact",),
-    ("numerics",),
-    ("units", "_checks", "records", "limits"),
-)
-RANK = {name: rank for rank, group in enumerate(LAYERS) for name in group}
 #: private modules that are imported as modules (the bottom layer)
-PRIVATE_MODULES = {"railstab._checks"}
+PRIVATE_MODULES = {"railstab._checks", "railstab._layers"}
+DOC = REPO / "docs" / "architecture.md"
+BEGIN, END = "<!-- layers: begin (tools/architecture_doc.py) -->", "<!-- layers: end -->"
 
 
 def module_name(path: Path, root: Path) -> str:
@@ -103,32 +74,66 @@ def imports(source: str, module: str, is_package: bool):
                     yield node.lineno, target, alias.name
 
 
-def layer_of(module: str) -> str | None:
-    parts = module.split(".")
-    return parts[1] if len(parts) > 1 and parts[1] != "__main__" else None
-
-
 def layer_violations(source: str, module: str, is_package: bool) -> list[str]:
-    """Imports of ``module`` that point up the layers or sideways to a sibling package."""
-    own = layer_of(module)
-    if own is None:  # the root facade
-        return []
+    """Imports of ``module`` against :mod:`railstab._layers` (up, or sideways to a sibling)."""
     out = []
     for line, target, name in imports(source, module, is_package):
-        other = layer_of(target)
-        if other is None:
-            if name != "__version__":
-                what = "the root package" if name is None else f"{name!r} from the root package"
-                out.append(f"{module}:{line} imports {what}")
-            continue
-        if other == own:
-            continue
-        if other not in RANK or own not in RANK:
-            out.append(f"{module}:{line}: {target} or {module} is in no declared layer")
-        elif RANK[other] <= RANK[own]:
-            kind = "a sibling" if RANK[other] == RANK[own] else "a higher layer"
-            out.append(f"{module}:{line} imports {target} ({kind}: {other} vs {own})")
+        why = _layers.violation(module, target, name)
+        if why is not None:
+            out.append(f"{module}:{line} {why}")
     return out
+
+
+def import_graph() -> dict[str, set[str]]:
+    """Module -> the railstab modules it imports (module level and inside functions)."""
+    graph: dict[str, set[str]] = {}
+    for path, module, is_package in sources(PACKAGE, SRC):
+        graph[module] = {target for _, target, _ in imports(path.read_text(), module,
+                                                              is_package) if target != module}
+    return graph
+
+
+def cycles(graph: dict[str, set[str]]) -> list[list[str]]:
+    """The import cycles of ``graph``: its strongly connected components of more than one
+    module (Tarjan 1972, iterative), each sorted."""
+    index: dict[str, int] = {}
+    low: dict[str, int] = {}
+    stack: list[str] = []
+    on_stack: set[str] = set()
+    found = []
+    for root in sorted(graph):
+        if root in index:
+            continue
+        work = [(root, iter(sorted(graph.get(root, ()))))]
+        index[root] = low[root] = len(index)
+        stack.append(root)
+        on_stack.add(root)
+        while work:
+            node, children = work[-1]
+            child = next(children, None)
+            if child is not None:
+                if child not in index:
+                    index[child] = low[child] = len(index)
+                    stack.append(child)
+                    on_stack.add(child)
+                    work.append((child, iter(sorted(graph.get(child, ())))))
+                elif child in on_stack:
+                    low[node] = min(low[node], index[child])
+                continue
+            work.pop()
+            if work:
+                low[work[-1][0]] = min(low[work[-1][0]], low[node])
+            if low[node] == index[node]:
+                component = []
+                while True:
+                    top = stack.pop()
+                    on_stack.discard(top)
+                    component.append(top)
+                    if top == node:
+                        break
+                if len(component) > 1:
+                    found.append(sorted(component))
+    return found
 
 
 def private_violations(source: str, module: str, is_package: bool) -> list[str]:
@@ -186,7 +191,38 @@ def test_every_package_is_in_a_layer():
     packages = {p.stem for p in PACKAGE.iterdir()
                 if (p.is_dir() and (p / "__init__.py").is_file())
                 or (p.suffix == ".py" and p.name not in ("__init__.py", "__main__.py"))}
-    assert packages == set(RANK)
+    assert packages == set(_layers.TOP_RANK)
+    parts = {p.stem for p in (PACKAGE / "analysis").iterdir()
+             if (p.is_dir() and (p / "__init__.py").is_file())
+             or (p.suffix == ".py" and p.name != "__init__.py")}
+    assert parts == set(_layers.ANALYSIS_RANK)
+
+
+def test_no_import_cycles():
+    graph = import_graph()
+    assert sum(len(v) for v in graph.values()) > 300  # the scan sees the package's imports
+    found = cycles(graph)
+    assert not found, "import cycles:\n" + "\n".join(" <-> ".join(c) for c in found)
+
+
+@pytest.mark.parametrize(("graph", "expected"), [
+    ({"a": {"b"}, "b": {"c"}, "c": set()}, []),
+    ({"a": {"b"}, "b": {"a"}, "c": {"a"}}, [["a", "b"]]),
+    ({"a": {"b"}, "b": {"c"}, "c": {"a", "d"}, "d": {"e"}, "e": {"d"}}, [["d", "e"],
+                                                                         ["a", "b", "c"]]),
+])
+def test_cycle_finder_finds(graph, expected):
+    assert cycles(graph) == expected
+
+
+def test_architecture_page_shows_the_layers():
+    text = DOC.read_text()
+    assert text.count(BEGIN) == 1 and text.count(END) == 1
+    shown = text.split(BEGIN, 1)[1].split(END, 1)[0].strip("\n") + "\n"
+    assert shown == _layers.markdown(), (
+        "docs/architecture.md differs from railstab._layers: run tools/architecture_doc.py")
+    for layer in _layers.LAYERS:  # the table names every package
+        assert all(f"`{n}`" in shown for n in layer.names)
 
 
 @pytest.mark.parametrize("root", ["src", "tests", "bench"])
@@ -203,12 +239,22 @@ def test_no_private_names_across_modules(root):
     ("from ...vehicle.load import load\n", "railstab.analysis.nonlinear.runs", None),
     ("from railstab.cli import run\n", "railstab.studies.sweep", "higher layer"),
     ("from ..validation.reference_rhs import stop_law\n", "railstab.analysis.compare",
-     "sibling"),
+     "higher layer"),
+    ("from ..track.curve import Curve\n", "railstab.geometry.build", "sibling"),
     ("def f():\n    from ..analysis.linear import eigen\n", "railstab.vehicle.model",
      "higher layer"),
     ("from .. import __version__\n", "railstab.report.build", None),
     ("from .. import load\n", "railstab.studies.keys", "root package"),
     ("import railstab\n", "railstab.cli.demo", "root package"),
+    # the parts of analysis
+    ("def f():\n    from ..nonlinear.response import en14363_limit\n",
+     "railstab.analysis.linear.modes", "higher part"),
+    ("from ..criterion import HuntingCriterion\n", "railstab.analysis.nonlinear.response",
+     None),
+    ("from .results import CriticalSpeedResult\n", "railstab.analysis.criterion", "sibling"),
+    ("from .quasilinear import quasilinear_critical_speed\n", "railstab.analysis.compare",
+     None),
+    ("from ... import analysis\n", "railstab.analysis.linear.modes", "analysis package"),
 ])
 def test_layer_checker_catches(source, module, expected):
     found = layer_violations(source, module, False)

@@ -8,10 +8,10 @@ import math
 import numpy as np
 import pytest
 
-from railstab.analysis.curving import curving_equilibrium, nadal_limit
+from railstab.analysis.curving import curving_equilibrium, nadal_limit, relax_states
 from railstab.analysis.linear import critical_speed, state_matrix
 from railstab.analysis.linear.curve import critical_speed_in_curve, curve_state_matrix
-from railstab.analysis.nonlinear.simulation import relax_states, simulate
+from railstab.analysis.nonlinear.simulation import simulate
 from railstab.track.curve import Curve, cant_angle, layout_arrays, pose_on_track
 from railstab.vehicle.load import load
 from railstab.vehicle.rhs import rhs_parameters, vehicle_rhs

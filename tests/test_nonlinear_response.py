@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from railstab.analysis.nonlinear import Perturbation, simulate
+from railstab.analysis.nonlinear.irregular import run_rows
 from railstab.validation.reference_rhs import reference_rhs
 from railstab.vehicle.load import load
 from railstab.vehicle.wheel_rail import (
@@ -59,14 +60,14 @@ def test_creep_and_normal_forces(hunting):
 
 
 def test_time_history_rows(hunting):
-    rows = hunting.rows(every=100)
+    rows = run_rows(hunting, every=100)
     assert len(rows) == (hunting.t.size + 99) // 100
     keys = set(rows[0])
     for name in ("t_s", "ws1.y_m", "ws1.psi_rad", "ws1.sum_Y_N", "ws2.N_left_N",
                  "ws2.Fx_right_N", "ws1.xi_left", "ws1.phi_right_1pm"):
         assert name in keys
     with pytest.raises(ValueError, match="every must be a positive integer"):
-        hunting.rows(every=0)
+        run_rows(hunting, every=0)
 
 
 def test_en14363_on_hunting_and_on_a_quiet_run(hunting):

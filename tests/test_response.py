@@ -12,12 +12,8 @@ import json
 import numpy as np
 import pytest
 
-from railstab.analysis.nonlinear.response import (
-    classify_response,
-    en14363_instability,
-    en14363_limit,
-    peak_amplitude_history,
-)
+from railstab.analysis.criterion import classify_response, peak_amplitude_history
+from railstab.analysis.nonlinear.response import en14363_instability, en14363_limit
 
 DT = 1e-3
 

@@ -18,7 +18,13 @@ import math
 import numpy as np
 import pytest
 
-from railstab.track import TrackIrregularity, get_spectrum, interp_uniform, spectrum_names
+from railstab.track import (
+    TrackIrregularity,
+    get_spectrum,
+    interp_uniform,
+    read_track_csv,
+    spectrum_names,
+)
 from railstab.track.spectra import FRA_CLASSES
 
 BAND = (3.0, 70.0)
@@ -181,7 +187,7 @@ def test_csv_round_trip_with_units_in_the_header(tmp_path):
     path = track.to_csv(tmp_path / "t.csv")
     assert path.read_text().splitlines()[0] == \
         "distance_m,alignment_m,gauge_m,cross_level_m,vertical_m"
-    back = TrackIrregularity.from_csv(path)
+    back = read_track_csv(path)
     for c in ("alignment", "gauge", "cross_level", "vertical"):
         assert back.component(c) == pytest.approx(track.component(c), abs=1e-12)
     assert back.step == pytest.approx(0.25)
@@ -200,7 +206,7 @@ def test_measured_left_right_rails_give_centre_and_gauge(tmp_path):
             "cross_level_mm,curvature_1pm"]
     for i in range(11):
         rows.append(f"{i * 0.5:g},{i:g},{-i:g},{2 * i:g},0")
-    track = TrackIrregularity.from_csv(_write(tmp_path, "\n".join(rows) + "\n"), step=0.25)
+    track = read_track_csv(_write(tmp_path, "\n".join(rows) + "\n"), step=0.25)
     assert track.distance == pytest.approx(0.25 * np.arange(21))
     assert track.alignment == pytest.approx(np.zeros(21))
     assert track.gauge == pytest.approx(2e-3 * 2 * track.distance)
@@ -226,7 +232,7 @@ def test_measured_left_right_rails_give_centre_and_gauge(tmp_path):
 ])
 def test_measured_csv_errors_name_file_column_line(tmp_path, text, match):
     with pytest.raises(ValueError, match=match):
-        TrackIrregularity.from_csv(_write(tmp_path, text))
+        read_track_csv(_write(tmp_path, text))
 
 
 # ------------------------------------------------------------------------------ CLI
@@ -243,7 +249,7 @@ def test_cli_writes_csv_and_png(cli, tmp_path):
     d = json.loads(stdout)
     assert d["source"]["seed"] == 1 and d["length_m"] == pytest.approx(1000.0)
     assert set(d["std_mm"]["alignment"]) == {"D1", "D2"}
-    back = TrackIrregularity.from_csv(out)
+    back = read_track_csv(out)
     assert back.distance.size == 4001
 
 

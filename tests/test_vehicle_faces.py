@@ -17,6 +17,7 @@ from railstab.vehicle.elements.clearance_stop import ClearanceStop
 from railstab.vehicle.elements.table_stop import TableStop
 from railstab.vehicle.load import load
 from railstab.vehicle.wheel_rail import OUT_FY, OUT_MZ
+from railstab.vehicle.wheel_rail_taylor import contact_jacobian
 
 T = np.array([[1.0]])
 
@@ -42,7 +43,7 @@ def test_contact_taylor_equals_fd_jacobian_conical(law):
     el = model.contact
     loads = model.wheelsets[0].wheel_loads
     speed = 30.0
-    k_c, c_c = el.taylor(speed, loads)
+    k_c, c_c = contact_jacobian(el, speed, loads)
     h = [el.half_width, 1e-6, 1e-5, 1e-5]
     jac = _fd_jacobian(el, speed, loads, h)
     np.testing.assert_allclose(-jac[:, :2], k_c, rtol=1e-5, atol=1e-3 * np.abs(k_c).max())
@@ -63,7 +64,7 @@ def test_contact_taylor_equals_fd_jacobian_real_profiles(table):
                            "contact.derivative_half_width=5.0e-5"])
     el = model.contact
     loads = model.wheelsets[0].wheel_loads
-    k_c, c_c = el.taylor(40.0, loads)
+    k_c, c_c = contact_jacobian(el, 40.0, loads)
     jac = _fd_jacobian(el, 40.0, loads, [5.0e-5, 1e-6, 1e-5, 1e-5])
     np.testing.assert_allclose(-jac[:, :2], k_c, rtol=1e-2, atol=1e-3 * np.abs(k_c).max())
     np.testing.assert_allclose(-jac[:, 2:], c_c, rtol=1e-4, atol=1e-4 * np.abs(c_c).max())

@@ -32,6 +32,7 @@ from typing import Any
 
 import numpy as np
 
+from .._checks import positive
 from ..track.curve import Curve, steady
 from ..vehicle.model import VehicleModel
 from ..vehicle.rhs import rhs_parameters, vehicle_rhs
@@ -260,8 +261,6 @@ def curving_equilibrium(model: VehicleModel, curve: Curve, speed: float,
         For a radius below what the model can negotiate: a wheelset beyond the contact
         table, or a flanging wheel above Nadal's limit (flange climbing).
     """
-    from .._checks import positive
-
     v = positive("speed", speed)
     n = model.n_dof
     size = model.n_states - n
@@ -303,10 +302,18 @@ def curving_equilibrium(model: VehicleModel, curve: Curve, speed: float,
     return result
 
 
+def relax_states(model: VehicleModel, x: np.ndarray) -> np.ndarray:
+    """Set the internal states of every element to those at which it carries no force at the
+    coordinates of ``x`` (a damper with series stiffness: z = t . q), in place; returns ``x``."""
+    n = model.n_dof
+    for el, k in zip(model.elements, model.state_offsets, strict=True):
+        if el.n_states:
+            x[k:k + el.n_states] = el.relaxed_states(el.coordinates @ x[:n])
+    return x
+
+
 def model_rest_states(model: VehicleModel) -> np.ndarray:
     """Internal element states of the vehicle at rest on straight track."""
-    from .nonlinear.simulation import relax_states
-
     return relax_states(model, np.zeros(model.n_states))[2 * model.n_dof:]
 
 

@@ -75,8 +75,8 @@ def paper_demo(output_dir: Path, console) -> list[dict]:
     """Alonso & Giménez's Tables 1 and 2 on ``alonso_gimenez``: printed, as CSV, JSON and
     figures (the tables, figures 2, 3 and 6) in ``output_dir``."""
     from ..analysis.nonlinear.runs import default_executor
-    from ..analysis.paper_tables import paper_tables
     from ..records import write_csv, write_json
+    from ..validation.paper_tables import paper_tables
     from .paper import print_paper_tables, write_figures
 
     console.print("alonso_gimenez: the paper's own bogie (parameters fitted to its Table 1)")

@@ -152,9 +152,9 @@ def simulate(
     only_with("--seed", seed is not None, spectrum is not None, "with --spectrum")
     irregular = None
     if track is not None:
-        from ..track import TrackIrregularity
+        from ..track import read_track_csv
 
-        irregular = TrackIrregularity.from_csv(track)
+        irregular = read_track_csv(track)
     duration = _time("--time", time or ("10s" if irregular is None else
                                         f"{irregular.length / v!r}s"))
     if spectrum is not None:
@@ -182,11 +182,9 @@ def simulate(
     check_history(vehicle, duration, dt_out, "--time")
     if output:
         samples = math.floor(duration / dt_out + 1e-9) + 1
-        from ..analysis.nonlinear.irregular import acceleration_labels
-        from ..analysis.nonlinear.simulation import ROW_COLUMNS
+        from ..analysis.nonlinear.irregular import run_row_fields
 
-        columns = 1 + len(ROW_COLUMNS) * len(vehicle.wheelsets) + \
-            len(acceleration_labels(vehicle))
+        columns = len(run_row_fields(vehicle))
         limits.check_count("-o/--output", samples * columns, limits.MAX_CSV_CELLS,
                            f"cells ({samples:,} samples x {columns} columns)",
                            " of a CSV file; sample less often (--dt) or shorten --time")
@@ -202,7 +200,9 @@ def simulate(
                   track=irregular,
                   progress=lambda done, total: progress.update(task, completed=done))
     if output:
-        write_csv(output, sim.iter_rows(), sim.row_fields(), mkdir=False)
+        from ..analysis.nonlinear.irregular import iter_run_rows, run_row_fields
+
+        write_csv(output, iter_run_rows(sim), run_row_fields(sim.model), mkdir=False)
     if plot:
         from ..plots.figure import save_figure
         from ..plots.nonlinear import plot_simulation

@@ -61,9 +61,9 @@ def print_paper_tables(rows: list[dict[str, Any]], title: str, console: Any = No
 def write_figures(model: str, rows: list[dict[str, Any]], folder: Path,
                   overrides: list[str]) -> list[Path]:
     """The tables as a figure and the paper's figures 2, 3 and 6 for ``model`` in ``folder``."""
-    from ..analysis import paper_tables as pt
     from ..plots import alonso_gimenez as pa
     from ..plots.figure import save_figure
+    from ..validation import paper_tables as pt
 
     folder.mkdir(parents=True, exist_ok=True)
     point = pt.convergence_point(model, overrides)
@@ -86,7 +86,7 @@ def run_paper(model: str, clearances: str | None, output: Path | None, plot: Pat
               json_: bool) -> None:
     """The body of ``railstab paper`` (shared with ``railstab compare alonso_gimenez``)."""
     from ..analysis.nonlinear.runs import default_executor
-    from ..analysis.paper_tables import PAPER_CLEARANCES_M, check_paper_model, paper_tables
+    from ..validation.paper_tables import PAPER_CLEARANCES_M, check_paper_model, paper_tables
     from .outputs import check_directory
 
     check_outputs(("-o/--output", output, CSV), ("--plot", plot, FIGURE))

@@ -1,7 +1,7 @@
 """Figures of Alonso & Giménez's comparison on their bogie (``alonso_gimenez``): the tables as
 a figure, and their figures 2, 3 and 6 (each a matplotlib ``Figure``; save it with
 :func:`railstab.plots.figure.save_figure`). The data come from
-:mod:`railstab.analysis.paper_tables`; nothing is computed here.
+:mod:`railstab.validation.paper_tables`; nothing is computed here.
 
 References
 ----------
@@ -21,7 +21,7 @@ from .quasilinear import plot_convergence
 
 def plot_paper_tables(rows: list[dict[str, Any]], title: str = "") -> Figure:
     """Critical speed [km/h] vs clearance [mm]: the paper's columns (open markers) beside
-    railstab's (filled), as returned by :func:`railstab.analysis.paper_tables.paper_tables`."""
+    railstab's (filled), as returned by :func:`railstab.validation.paper_tables.paper_tables`."""
     fig, ax = subplots(figsize=(8, 5), dpi=130, layout="tight")
     c = [r["clearance_mm"] for r in rows]
     for key, label, style in (
@@ -65,7 +65,7 @@ def plot_creep_force_curves(curves: list[Any], title: str = "") -> Figure:
 
 def plot_cycle_forces(data: dict[str, Any], title: str = "") -> Figure:
     """Figure 3: longitudinal creep force vs longitudinal creepage over one hunting cycle,
-    linear vs nonlinear (:func:`railstab.analysis.paper_tables.hunting_cycle_forces`)."""
+    linear vs nonlinear (:func:`railstab.validation.paper_tables.hunting_cycle_forces`)."""
     fig, ax = subplots(figsize=(6.5, 5), dpi=130, layout="tight")
     xi = 100 * np.asarray(data["xi"])
     ax.plot(xi, np.asarray(data["fx_linear_n"]) / 1e3, "k--", label="linear (Kalker)")

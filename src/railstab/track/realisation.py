@@ -5,7 +5,7 @@ displacement of the track centre line, +y to the left), the gauge deviation, the
 (left rail above right) and the vertical level, all in metres (conventions of
 :mod:`railstab.track.spectra`). It is made from a published spectrum
 (:meth:`TrackIrregularity.from_spectrum`) or from a measured CSV file
-(:meth:`TrackIrregularity.from_csv`, :mod:`railstab.track.measured`).
+(:func:`railstab.track.measured.read_track_csv`).
 
 Realisation. Each component is a sum of harmonics with independent uniformly distributed random
 phases and deterministic amplitudes ``a_k = sqrt(2 S(Ω_k) ΔΩ)`` (the random-phase method:
@@ -191,14 +191,6 @@ class TrackIrregularity:
         return cls(step * np.arange(n), out["alignment"], out["gauge"], out["cross_level"],
                    out["vertical"], source)
 
-    @classmethod
-    def from_csv(cls, path: str | Path, step: float | None = None) -> TrackIrregularity:
-        """A measured (or written) record from CSV, resampled to ``step`` [m] (default: the
-        median step of the file); :func:`railstab.track.measured.read_track_csv`."""
-        from .measured import read_track_csv
-
-        return read_track_csv(path, step=step)
-
     # ---------------------------------------------------------------- properties
 
     @property
@@ -308,7 +300,7 @@ class TrackIrregularity:
 
     def to_csv(self, path: str | Path) -> Path:
         """Write the record as CSV with the columns :data:`CSV_COLUMNS` (units in the names,
-        SI); :meth:`from_csv` reads it back."""
+        SI); :func:`railstab.track.measured.read_track_csv` reads it back."""
         cols = [self.distance] + [self.component(c) for c in COMPONENTS]
         rows = ({k: f"{v:.10g}" for k, v in zip(CSV_COLUMNS, vals, strict=True)}
                 for vals in zip(*cols, strict=True))

@@ -4,7 +4,9 @@
   model (:func:`reference_rhs`, from the elements' NumPy ``forces`` faces), integrated by SciPy
   in the tests and benchmarks;
 - :mod:`~railstab.validation.element_loop`: the exact cycle of one suspension element beside
-  its first-harmonic face (:func:`element_loop`, ``railstab element-loop``).
+  its first-harmonic face (:func:`element_loop`, ``railstab element-loop``);
+- :mod:`~railstab.validation.paper_tables`: one paper reproduced on the three methods (Alonso &
+  Giménez's Tables 1 and 2 and the data of their figures, ``railstab paper``).
 """
 
 from __future__ import annotations

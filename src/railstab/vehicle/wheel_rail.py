@@ -560,19 +560,6 @@ class WheelRailContact:
         w = (pos - i)[:, None]
         return self.data[i] * (1.0 - w) + self.data[i + 1] * w
 
-    def taylor(self, speed: float, wheel_loads: tuple[float, float]
-               ) -> tuple[np.ndarray, np.ndarray]:
-        """Stiffness K and damping C (2x2, on (y, ψ)) with ``F ≈ -K q - C q'`` at q = 0.
-
-        The chain rule through the creepage kinematics, the geometry slopes
-        (:meth:`geometry_slopes`) and the normal load; the creep law's own partial
-        derivatives at the equilibrium creepage (which is non-zero in spin) are taken by
-        central differences of the law kernel.
-        """
-        from .wheel_rail_taylor import contact_jacobian
-
-        return contact_jacobian(self, speed, wheel_loads)
-
 
 def gaussian_slopes(rows_of, sigma: float, y_range: tuple[float, float],
                     n_points: int = 40) -> np.ndarray:

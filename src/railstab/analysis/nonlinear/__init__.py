@@ -9,8 +9,9 @@ the bifurcation diagram by continuation in time.
   :class:`NonlinearCriticalSpeed`;
 - :mod:`~railstab.analysis.nonlinear.diagram`: :func:`bifurcation` -> :class:`BifurcationDiagram`,
   :func:`clearance_sweep` -> :class:`ClearanceSweep`;
-- :mod:`~railstab.analysis.nonlinear.response`: classification of a response
-  (:func:`classify_response`) and the EN 14363 instability criterion;
+- :mod:`~railstab.analysis.nonlinear.response`: the EN 14363 instability criterion (the
+  classification of a response is the hunting criterion's,
+  :func:`railstab.analysis.criterion.classify_response`);
 - :mod:`~railstab.analysis.nonlinear.checks`: checks of the settings of a run.
 """
 
@@ -18,14 +19,7 @@ from __future__ import annotations
 
 from .checks import check_run, check_step
 from .diagram import BifurcationDiagram, ClearanceSweep, bifurcation, clearance_sweep
-from .response import (
-    EN14363Result,
-    ResponseClassification,
-    classify_response,
-    en14363_instability,
-    en14363_limit,
-    peak_amplitude_history,
-)
+from .response import EN14363Result, en14363_instability, en14363_limit
 from .runs import RunOptions, default_executor, default_perturbation, run_many, run_point
 from .search import NonlinearCriticalSpeed, bisection, linear_speed_range, ramp
 from .simulation import (
@@ -34,15 +28,14 @@ from .simulation import (
     hunting_mode,
     initial_state,
     n_states,
-    relax_states,
     simulate,
     table_half_width,
 )
 
 __all__ = ["BifurcationDiagram", "ClearanceSweep", "EN14363Result", "NonlinearCriticalSpeed",
-           "Perturbation", "ResponseClassification", "RunOptions", "Simulation", "bifurcation",
-           "bisection", "check_run", "check_step", "classify_response", "clearance_sweep",
+           "Perturbation", "RunOptions", "Simulation", "bifurcation",
+           "bisection", "check_run", "check_step", "clearance_sweep",
            "default_executor", "default_perturbation", "en14363_instability", "en14363_limit",
            "hunting_mode", "initial_state", "linear_speed_range",
-           "n_states", "peak_amplitude_history", "ramp", "relax_states", "run_many",
+           "n_states", "ramp", "run_many",
            "run_point", "simulate", "table_half_width"]

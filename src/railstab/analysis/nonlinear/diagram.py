@@ -15,7 +15,7 @@ in parallel on an executor:
 
 The limit-cycle amplitude of a point is the half peak-to-peak lateral displacement of the
 governing wheelset over the end of the run
-(:func:`railstab.analysis.nonlinear.response.classify_response`).
+(:func:`railstab.analysis.criterion.classify_response`).
 
 :func:`clearance_sweep` gives the linear and nonlinear critical speeds for a list of flange
 clearances of conical wheels (the seed paper's Table 1): each clearance is one bisection with

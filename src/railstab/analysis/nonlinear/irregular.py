@@ -20,16 +20,36 @@ UIC 518:2009 (the peak criteria); ERRI B176 (the spectra, :mod:`railstab.track.s
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
+from ...numerics.executors import submit_all
+from ...track import TrackIrregularity
+from ...track.curve import steady
 from ...vehicle.model import VehicleModel
 from ...vehicle.rhs import curve_history, rhs_parameters, track_parameters, vehicle_rhs
 from ...vehicle.wheel_forces import add_flange_force, wheel_forces
+from ...vehicle.wheel_rail import (
+    OUT_ETA_L,
+    OUT_ETA_R,
+    OUT_FX_L,
+    OUT_FX_R,
+    OUT_FY_L,
+    OUT_FY_R,
+    OUT_N_L,
+    OUT_N_R,
+    OUT_PHI_L,
+    OUT_PHI_R,
+    OUT_XI_L,
+    OUT_XI_R,
+)
+from ..curving import curving_equilibrium, relax_states
 from .en14363 import StabilityAssessment, assess_running_stability
-from .simulation import Simulation, relax_states, simulate
+from .runs import default_executor
+from .simulation import Simulation, simulate
 
 #: distance run before the assessed section [m] (the start transient of a run at rest)
 LEAD_IN = 100.0
@@ -159,6 +179,61 @@ def track_quantities(sim: Simulation) -> TrackQuantities:
         tuple(w.name for w in model.wheelsets))
 
 
+#: the columns of :func:`run_rows` per wheelset (after the time ``t_s``)
+ROW_COLUMNS = ("y_m", "psi_rad", "sum_Y_N", "N_left_N", "N_right_N", "Fx_left_N", "Fy_left_N",
+               "Fx_right_N", "Fy_right_N", "xi_left", "eta_left", "phi_left_1pm", "xi_right",
+               "eta_right", "phi_right_1pm", "Y_left_N", "Q_left_N", "Y_over_Q_left",
+               "Y_right_N", "Q_right_N", "Y_over_Q_right")
+
+
+def run_row_fields(model: VehicleModel) -> list[str]:
+    """The columns of :func:`run_rows` of a run of ``model``, in order."""
+    names = ["t_s"]
+    for w in model.wheelsets:
+        names += [f"{w.name}.{c}" for c in ROW_COLUMNS]
+    return names + [f"{label}.ay_mps2" for label in acceleration_labels(model)]
+
+
+def run_rows(sim: Simulation, every: int = 1) -> list[dict[str, float]]:
+    """Time histories of a run for CSV, one row per ``every``-th sample (units in the names):
+    per wheelset y [m], ψ [rad], ΣY [N], normal loads [N], creep forces [N], creepages [-,
+    1/m], Y, Q [N] and Y/Q [-] of both wheels, then the lateral accelerations [m/s^2] of
+    :func:`track_quantities`."""
+    return list(iter_run_rows(sim, every))
+
+
+def iter_run_rows(sim: Simulation, every: int = 1) -> Iterator[dict[str, float]]:
+    """:func:`run_rows` one at a time (a long run is never held as a list of dicts)."""
+    if isinstance(every, bool) or int(every) != every or every < 1:
+        raise ValueError(f"every must be a positive integer, got {every!r}")
+    idx = np.arange(0, sim.t.size, int(every))
+    cols: dict[str, np.ndarray] = {"t_s": sim.t[idx]}
+    y, psi, sy = sim.wheelset_lateral(), sim.wheelset_yaw(), sim.guiding_force_sum()
+    spec = (("N_left_N", OUT_N_L), ("N_right_N", OUT_N_R), ("Fx_left_N", OUT_FX_L),
+            ("Fy_left_N", OUT_FY_L), ("Fx_right_N", OUT_FX_R), ("Fy_right_N", OUT_FY_R),
+            ("xi_left", OUT_XI_L), ("eta_left", OUT_ETA_L), ("phi_left_1pm", OUT_PHI_L),
+            ("xi_right", OUT_XI_R), ("eta_right", OUT_ETA_R), ("phi_right_1pm", OUT_PHI_R))
+    tq = track_quantities(sim)
+    for k, w in enumerate(sim.model.wheelsets):
+        h = sim.contact_history(k)
+        cols[f"{w.name}.y_m"] = y[idx, k]
+        cols[f"{w.name}.psi_rad"] = psi[idx, k]
+        cols[f"{w.name}.sum_Y_N"] = sy[idx, k]
+        for name, c in spec:
+            cols[f"{w.name}.{name}"] = h[idx, c]
+        for side, name in enumerate(("left", "right")):
+            cols[f"{w.name}.Y_{name}_N"] = tq.Y[idx, k, side]
+            cols[f"{w.name}.Q_{name}_N"] = tq.Q[idx, k, side]
+            cols[f"{w.name}.Y_over_Q_{name}"] = tq.y_over_q[idx, 2 * k + side]
+    for j, label in enumerate(tq.bogie_labels):
+        cols[f"{label}.ay_mps2"] = tq.bogie_acceleration[idx, j]
+    for j, label in enumerate(tq.body_labels):
+        cols[f"{label}.ay_mps2"] = tq.body_acceleration[idx, j]
+    names = list(cols)
+    for i in range(idx.size):
+        yield {c: float(cols[c][i]) for c in names}
+
+
 def assess_run(sim: Simulation, skip: float = LEAD_IN) -> StabilityAssessment:
     """EN 14363 / UIC 518 assessment of a run on irregular track, after its first ``skip``
     metres [m] (the start from rest)."""
@@ -181,9 +256,6 @@ def run_on_track(model: VehicleModel, speed: float, track, length: float | None 
     ``curve`` (from its curving equilibrium)."""
     run_length = track.length if length is None else float(length)
     if curve is not None and not curve.is_straight:
-        from ...track.curve import steady
-        from ..curving import curving_equilibrium
-
         eq = curving_equilibrium(model, curve, speed)
         x0, run_curve = eq.state, steady(curve)
     else:
@@ -194,8 +266,6 @@ def run_on_track(model: VehicleModel, speed: float, track, length: float | None 
 
 def _assess_seed(model: VehicleModel, speed: float, spectrum: str, seed: int, length: float,
                  curve) -> dict[str, Any]:
-    from ...track import TrackIrregularity
-
     track = TrackIrregularity.from_spectrum(spectrum, length + LEAD_IN, seed)
     sim = run_on_track(model, speed, track, length + LEAD_IN, curve)
     record: dict[str, Any] = {"seed": int(seed), "speed_ms": float(speed),
@@ -218,9 +288,6 @@ def assess_on_irregular_track(model: VehicleModel, speed: float, spectrum: str,
     """Runs at ``speed`` [m/s] over ``length`` [m] (after a lead-in of :data:`LEAD_IN`) of
     one realisation of ``spectrum`` per seed, in parallel on ``executor`` (default the shared
     process pool), each assessed by :func:`assess_run`; one JSON-ready record per seed."""
-    from ...numerics.executors import submit_all
-    from .runs import default_executor
-
     ex = executor or default_executor()
     arguments = [(model, float(speed), spectrum, int(s), float(length), curve) for s in seeds]
     return submit_all(ex, _assess_seed, arguments, progress)
@@ -249,9 +316,6 @@ def speed_sweep(model: VehicleModel, speeds: list[float], spectrum: str, seeds: 
                 ) -> list[dict[str, Any]]:
     """:func:`assess_on_irregular_track` at every speed of ``speeds`` [m/s] (every
     (speed, seed) pair submitted at once)."""
-    from ...numerics.executors import submit_all
-    from .runs import default_executor
-
     ex = executor or default_executor()
     arguments = [(model, float(v), spectrum, int(s), float(length), curve)
                  for v in speeds for s in seeds]

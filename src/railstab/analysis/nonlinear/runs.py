@@ -30,7 +30,8 @@ from ...track.curve import Curve, steady
 from ...vehicle.load import load
 from ...vehicle.model import VehicleModel
 from ..criterion import HuntingCriterion
-from .simulation import KMH, Perturbation, simulate, table_half_width
+from ..curving import curving_equilibrium
+from .simulation import KMH, Perturbation, initial_state, simulate, table_half_width
 
 
 @dataclass(frozen=True)
@@ -148,9 +149,6 @@ def curving_start(model: VehicleModel, curve: Curve, speed: float,
     """The start of a run in a curve: the quasi-static curving equilibrium at ``speed``
     [m/s] plus the ``perturbation``'s initial state about it (``ValueError`` when the
     equilibrium is not found)."""
-    from ..curving import curving_equilibrium
-    from .simulation import initial_state
-
     eq = curving_equilibrium(model, curve, speed)
     if not eq.converged:
         raise ValueError(f"curve: no curving equilibrium at {speed:.6g} m/s ({eq.message})")

@@ -3,7 +3,7 @@
 The right-hand side is the compiled :func:`railstab.vehicle.rhs.vehicle_rhs` (the compiled
 kernels of every nonlinear element), integrated by the compiled Dormand-Prince 5(4) of
 :mod:`railstab.numerics.integrate` (or fixed-step RK4). A run is classified by
-:func:`railstab.analysis.nonlinear.response.classify_response` on the wheelset lateral
+:func:`railstab.analysis.criterion.classify_response` on the wheelset lateral
 displacements: decaying, a sustained limit cycle (hunting) or diverging, by the one hunting
 criterion of railstab (:class:`railstab.analysis.criterion.HuntingCriterion`).
 
@@ -25,7 +25,7 @@ Iwnicki, S. (ed.) (2006). *Handbook of railway vehicle dynamics*, ch. 8 (hunting
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Iterator
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Any
@@ -37,6 +37,7 @@ from ..._checks import finite, non_negative, one_of, positive
 from ...numerics.integrate import IntegrationResult, integrate
 from ...track.curve import Curve
 from ...vehicle.irregularity import rail_shift
+from ...vehicle.load import as_model
 from ...vehicle.model import VehicleModel
 from ...vehicle.rhs import (
     alignment_history,
@@ -45,32 +46,15 @@ from ...vehicle.rhs import (
     track_parameters,
     vehicle_rhs,
 )
-from ...vehicle.wheel_rail import (
-    OUT_ETA_L,
-    OUT_ETA_R,
-    OUT_FX_L,
-    OUT_FX_R,
-    OUT_FY_L,
-    OUT_FY_R,
-    OUT_N_L,
-    OUT_N_R,
-    OUT_PHI_L,
-    OUT_PHI_R,
-    OUT_XI_L,
-    OUT_XI_R,
-)
-from ..criterion import HuntingCriterion
+from ..criterion import HuntingCriterion, ResponseClassification
+from ..curving import relax_states
+from ..linear.modes import eigen
 from .checks import check_run, check_step
-from .response import ResponseClassification
+from .response import en14363_instability
 
 KMH = 3.6
 #: largest wheelset lateral displacement the runs allow beyond the table edge [m]
 TABLE_MARGIN = 0.0
-#: the columns of :meth:`Simulation.rows` per wheelset (after the time ``t_s``)
-ROW_COLUMNS = ("y_m", "psi_rad", "sum_Y_N", "N_left_N", "N_right_N", "Fx_left_N", "Fy_left_N",
-               "Fx_right_N", "Fy_right_N", "xi_left", "eta_left", "phi_left_1pm", "xi_right",
-               "eta_right", "phi_right_1pm", "Y_left_N", "Q_left_N", "Y_over_Q_left",
-               "Y_right_N", "Q_right_N", "Y_over_Q_right")
 #: the integrator's limit of step attempts: this many per second of simulated time, and at
 #: least ``MIN_MAX_STEPS`` (the coach needs about 700 steps per second)
 STEPS_PER_SECOND, MIN_MAX_STEPS = 20_000, 2_000_000
@@ -129,8 +113,6 @@ class Perturbation:
 def hunting_mode(model: VehicleModel, speed: float):
     """The hunting mode of the Taylor-linearised model at ``speed`` [m/s] (a ``Mode``), by
     :func:`railstab.analysis.linear.modes.hunting_mode_of`."""
-    from ..linear.modes import eigen
-
     analysis = eigen(model, speed)
     if not analysis.modes:
         raise ValueError(f"model {model.name!r} has no oscillatory mode at {speed:g} m/s: "
@@ -166,16 +148,6 @@ def n_states(model: VehicleModel) -> int:
     """Length of the state of a run: ``(q, q')`` and the internal states of the elements
     (``VehicleModel.n_states``)."""
     return int(model.n_states)
-
-
-def relax_states(model: VehicleModel, x: np.ndarray) -> np.ndarray:
-    """Set the internal states of every element to those at which it carries no force at the
-    coordinates of ``x`` (a damper with series stiffness: z = t . q), in place; returns ``x``."""
-    n = model.n_dof
-    for el, k in zip(model.elements, model.state_offsets, strict=True):
-        if el.n_states:
-            x[k:k + el.n_states] = el.relaxed_states(el.coordinates @ x[:n])
-    return x
 
 
 def table_half_width(model: VehicleModel) -> float:
@@ -318,8 +290,6 @@ class Simulation:
         the run's hunting frequency (else the spectral peak), P0 = the static wheelset load
         (mean over the wheelsets) [N].
         """
-        from .response import en14363_instability
-
         start = 0 if whole_record else self.analysis_start()
         if f0 is None and math.isfinite(self.classification.frequency_hz) \
                 and self.classification.frequency_hz > 0.0:
@@ -327,54 +297,6 @@ class Simulation:
         p0 = float(np.mean([sum(w.wheel_loads) for w in self.model.wheelsets]))
         return en14363_instability(self.t[start:], self.guiding_force_sum()[start:],
                                    self.speed, p0, f0)
-
-    def rows(self, every: int = 1) -> list[dict[str, float]]:
-        """Time histories for CSV, one row per ``every``-th sample (units in the names):
-        per wheelset y [m], ψ [rad], ΣY [N], normal loads [N], creep forces [N] and
-        creepages [-, 1/m] of both wheels."""
-        return list(self.iter_rows(every))
-
-    def row_fields(self) -> list[str]:
-        """The columns of :meth:`rows`, in order."""
-        from .irregular import acceleration_labels
-
-        names = ["t_s"]
-        for w in self.model.wheelsets:
-            names += [f"{w.name}.{c}" for c in ROW_COLUMNS]
-        return names + [f"{label}.ay_mps2" for label in acceleration_labels(self.model)]
-
-    def iter_rows(self, every: int = 1) -> Iterator[dict[str, float]]:
-        """:meth:`rows` one at a time (a long run is never held as a list of dicts)."""
-        if isinstance(every, bool) or int(every) != every or every < 1:
-            raise ValueError(f"every must be a positive integer, got {every!r}")
-        idx = np.arange(0, self.t.size, int(every))
-        cols: dict[str, np.ndarray] = {"t_s": self.t[idx]}
-        y, psi, sy = self.wheelset_lateral(), self.wheelset_yaw(), self.guiding_force_sum()
-        spec = (("N_left_N", OUT_N_L), ("N_right_N", OUT_N_R), ("Fx_left_N", OUT_FX_L),
-                ("Fy_left_N", OUT_FY_L), ("Fx_right_N", OUT_FX_R), ("Fy_right_N", OUT_FY_R),
-                ("xi_left", OUT_XI_L), ("eta_left", OUT_ETA_L), ("phi_left_1pm", OUT_PHI_L),
-                ("xi_right", OUT_XI_R), ("eta_right", OUT_ETA_R), ("phi_right_1pm", OUT_PHI_R))
-        from .irregular import track_quantities
-
-        tq = track_quantities(self)
-        for k, w in enumerate(self.model.wheelsets):
-            h = self.contact_history(k)
-            cols[f"{w.name}.y_m"] = y[idx, k]
-            cols[f"{w.name}.psi_rad"] = psi[idx, k]
-            cols[f"{w.name}.sum_Y_N"] = sy[idx, k]
-            for name, c in spec:
-                cols[f"{w.name}.{name}"] = h[idx, c]
-            for side, name in enumerate(("left", "right")):
-                cols[f"{w.name}.Y_{name}_N"] = tq.Y[idx, k, side]
-                cols[f"{w.name}.Q_{name}_N"] = tq.Q[idx, k, side]
-                cols[f"{w.name}.Y_over_Q_{name}"] = tq.y_over_q[idx, 2 * k + side]
-        for j, label in enumerate(tq.bogie_labels):
-            cols[f"{label}.ay_mps2"] = tq.bogie_acceleration[idx, j]
-        for j, label in enumerate(tq.body_labels):
-            cols[f"{label}.ay_mps2"] = tq.body_acceleration[idx, j]
-        names = list(cols)
-        for i in range(idx.size):
-            yield {c: float(cols[c][i]) for c in names}
 
     def summary(self) -> dict[str, Any]:
         return {"speed_ms": self.speed, "speed_kmh": self.speed * KMH, "status": self.status,
@@ -385,7 +307,8 @@ class Simulation:
                 "settings": dict(self.settings)}
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready summary (no time histories; see :meth:`rows`)."""
+        """JSON-ready summary (no time histories; see
+        :func:`railstab.analysis.nonlinear.irregular.run_rows`)."""
         return {"model": self.model.name, **self.summary()}
 
 
@@ -467,8 +390,6 @@ def simulate(model: VehicleModel, speed: float, duration: float = 10.0,
         or initial state beyond the contact table, a history larger than
         :data:`railstab.limits.MAX_HISTORY_BYTES`.
     """
-    from ...vehicle.load import as_model
-
     model = as_model(model)
     v = positive("speed", speed)
     t_end = positive("duration", duration)

@@ -11,9 +11,10 @@ harmonics predicted from the first; mode and equivalents are iterated to agreeme
   accelerated) at a fixed speed or on the stability boundary;
 - :mod:`~railstab.analysis.quasilinear.point`: one amplitude — :func:`quasilinear_point`
   (at a speed) -> :class:`QuasilinearPoint`, :func:`equivalent_matrices`;
+- :mod:`~railstab.analysis.quasilinear.result`: the critical-speed result
+  :class:`QuasilinearCriticalSpeed` (at one amplitude, and at every point of a branch);
 - :mod:`~railstab.analysis.quasilinear.critical`: the critical speed, automatic (the fold of
-  the branch) or at one amplitude — :func:`quasilinear_critical_speed` ->
-  :class:`QuasilinearCriticalSpeed`;
+  the branch) or at one amplitude — :func:`quasilinear_critical_speed`;
 - :mod:`~railstab.analysis.quasilinear.fold`: the fold search over amplitudes;
 - :mod:`~railstab.analysis.quasilinear.branch`: the branch A(V) —
   :func:`quasilinear_branch` -> :class:`QuasilinearBranch`;
@@ -25,11 +26,12 @@ from __future__ import annotations
 
 from .balance import DEFAULT_HARMONICS, Balance, Motion
 from .branch import QuasilinearBranch, quasilinear_branch
-from .critical import QuasilinearCriticalSpeed, quasilinear_critical_speed
+from .critical import quasilinear_critical_speed
 from .fold import amplitude_range
 from .iteration import DEFAULT_MAX_ITER, DEFAULT_TOL
 from .point import QuasilinearPoint, equivalent_matrices, quasilinear_point
 from .refine import RefinedFold, cycle_state, refine_fold
+from .result import QuasilinearCriticalSpeed
 
 __all__ = ["DEFAULT_HARMONICS", "DEFAULT_MAX_ITER", "DEFAULT_TOL", "Balance", "Motion",
            "QuasilinearBranch", "QuasilinearCriticalSpeed", "QuasilinearPoint", "RefinedFold",

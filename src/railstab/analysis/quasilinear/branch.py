@@ -27,15 +27,15 @@ from ...vehicle.model import VehicleModel
 from ..linear.critical import V_MAX, V_MIN
 from ..linear.modes import KMH
 from .balance import DEFAULT_HARMONICS, Balance
-from .critical import QuasilinearCriticalSpeed, point_result, settings_of
 from .iteration import DEFAULT_MAX_ITER, DEFAULT_TOL
 from .point import QuasilinearPoint, reference_index, solve_amplitude, taylor_start
+from .result import QuasilinearCriticalSpeed, point_result, settings_of
 
 #: the settled spread of speed and frequency at which a branch point counts as converged
 #: (:func:`~railstab.analysis.quasilinear.iteration.iterate`'s ``speed_tol``)
 SPEED_TOL = 1e-4
 #: the definition of the critical speed at the fold of a branch over given amplitudes (the
-#: automatic critical speed has its own: ``critical.FOLD_DEFINITION``)
+#: automatic critical speed has its own: ``result.FOLD_DEFINITION``)
 BRANCH_FOLD_DEFINITION = ("lowest speed on the quasilinear branch of limit cycles over the "
                           "amplitudes given (its fold, or the Hopf point where the branch is "
                           "supercritical): the quasilinear estimate of the nonlinear critical "

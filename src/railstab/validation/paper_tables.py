@@ -34,16 +34,21 @@ import numpy as np
 
 from .. import limits
 from .._checks import positive
-from ..vehicle.load import load, read_parameters
-from ..vehicle.model import VehicleModel
-from .linear import KMH, critical_speed
-from .quasilinear import (
+from ..analysis.linear import KMH, critical_speed
+from ..analysis.nonlinear.diagram import clearance_sweep
+from ..analysis.nonlinear.simulation import simulate
+from ..analysis.quasilinear import (
     QuasilinearPoint,
     cycle_state,
     quasilinear_critical_speed,
     refine_fold,
 )
-from .results import error_pct, kmh_or_none
+from ..analysis.results import error_pct, kmh_or_none
+from ..contact.curves import creep_curve
+from ..vehicle.load import load, read_parameters
+from ..vehicle.model import VehicleModel
+from ..vehicle.wheel_rail import OUT_FX_L, OUT_N_L, OUT_XI_L
+from ..vehicle.wheel_rail_taylor import equilibrium_inputs
 
 #: the clearances of the paper's tables [m]
 PAPER_CLEARANCES_M = (0.0005, 0.001, 0.002, 0.004, 0.006, 0.008, 0.010, 0.020)
@@ -125,7 +130,6 @@ def paper_tables(model: Any = "alonso_gimenez",
         ``fold_kind``, ``refined_kmh`` with their ``*_error_pct`` against railstab's time
         integration; ``quasilinear_converged``, ``fold_converged``.
     """
-    from .nonlinear.diagram import clearance_sweep
 
     values = [float(c) for c in clearances]
     limits.check_count("clearances", len(values), limits.MAX_CLEARANCES, "clearances",
@@ -197,8 +201,6 @@ def creep_curves(model: Any = "alonso_gimenez", overrides: Iterable[str] = (),
     its first wheelset; ``max_creepage`` [-] is the end of the sweep. Returns two
     :class:`~railstab.contact.curves.CreepCurve` (``longitudinal``, ``lateral``).
     """
-    from ..contact.curves import creep_curve
-    from ..vehicle.wheel_rail_taylor import equilibrium_inputs
 
     vehicle = load(model, list(overrides))
     ct = vehicle.contact
@@ -224,8 +226,6 @@ def hunting_cycle_forces(model: Any = "alonso_gimenez", overrides: Iterable[str]
     Returns a dict: ``speed_ms``, ``clearance_m``, ``amplitude_m`` (of the cycle),
     ``law``, ``xi`` [-], ``fx_nonlinear_n``, ``fx_linear_n`` [N], ``mu_n`` (μN [N]).
     """
-    from ..vehicle.wheel_rail import OUT_FX_L, OUT_N_L, OUT_XI_L
-    from .nonlinear.simulation import simulate
 
     c = positive("clearance", clearance)
     vehicle = _with_clearance(model, overrides, c)
