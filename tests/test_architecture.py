@@ -84,6 +84,15 @@ def layer_violations(source: str, module: str, is_package: bool) -> list[str]:
     return out
 
 
+def deferred_imports(source: str, module: str, is_package: bool) -> list[str]:
+    """The railstab imports inside the functions of ``module`` (``module:line target``)."""
+    lines = {node.lineno for fn in ast.walk(ast.parse(source))
+             if isinstance(fn, (ast.FunctionDef, ast.AsyncFunctionDef))
+             for node in ast.walk(fn) if isinstance(node, (ast.Import, ast.ImportFrom))}
+    return [f"{module}:{line} {target}" for line, target, _ in
+            imports(source, module, is_package) if line in lines]
+
+
 def import_graph() -> dict[str, set[str]]:
     """Module -> the railstab modules it imports (module level and inside functions)."""
     graph: dict[str, set[str]] = {}
@@ -198,6 +207,21 @@ def test_every_package_is_in_a_layer():
     assert parts == set(_layers.ANALYSIS_RANK)
 
 
+def test_imports_inside_functions_only_where_declared():
+    found, used = [], set()
+    for path, module, is_package in sources(PACKAGE, SRC):
+        inside = deferred_imports(path.read_text(), module, is_package)
+        owner = next((d for d in _layers.DEFERRED if module == d or
+                      (d != "railstab" and module.startswith(d + "."))), None)
+        if owner is None:
+            found += inside
+        elif inside:
+            used.add(owner)
+    assert not found, "imports inside functions outside railstab._layers.DEFERRED:\n" + \
+        "\n".join(found)
+    assert used == set(_layers.DEFERRED)  # every declared module still needs it
+
+
 def test_no_import_cycles():
     graph = import_graph()
     assert sum(len(v) for v in graph.values()) > 300  # the scan sees the package's imports
@@ -213,6 +237,13 @@ def test_no_import_cycles():
 ])
 def test_cycle_finder_finds(graph, expected):
     assert cycles(graph) == expected
+
+
+def test_deferred_import_finder_finds():
+    source = ("from .modes import eigen\n\ndef f():\n    import numpy\n"
+              "    from ..nonlinear.simulation import simulate\n")
+    assert deferred_imports(source, "railstab.analysis.linear.critical", False) == [
+        "railstab.analysis.linear.critical:5 railstab.analysis.nonlinear.simulation"]
 
 
 def test_architecture_page_shows_the_layers():

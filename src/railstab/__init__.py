@@ -4,10 +4,8 @@ Three methods on one vehicle model: ``linear`` (Taylor linearisation and eigenva
 ``nonlinear`` (time integration) and ``quasilinear`` (the first-harmonic method of
 Alonso & Giménez). Physics in SI units (m, kg, N, s, rad) on plain floats and arrays.
 
-Layers (imports point downwards only; ``tests/test_architecture.py`` checks it)::
-
-    cli -> report -> plots -> io -> studies -> analysis | validation -> vehicle -> geometry
-        -> contact -> numerics -> units | _checks
+The layers of the package are declared in :mod:`railstab._layers` (shown in
+``docs/architecture.md``; ``tests/test_architecture.py`` checks every import against them).
 
 Quick use::
 
@@ -34,6 +32,7 @@ def load(model: Any, overrides: Any = ()) -> VehicleModel:
 
     See :func:`railstab.vehicle.load.load`.
     """
+    # imported here so that `import railstab` stays light (railstab._layers.DEFERRED)
     from .vehicle.load import load as _load
 
     return _load(model, overrides)

@@ -61,6 +61,18 @@ FACADE = ("railstab", "railstab.__main__")
 #: the only name a layer may take from the root package
 ROOT_EXPORTS = ("__version__",)
 
+#: the only modules that import railstab inside functions, and the cost it avoids; everywhere
+#: else every import is at module level (a function-level import hides the dependency from the
+#: reader and, as the import cycles once did, from the layering)
+DEFERRED: dict[str, str] = {
+    "railstab": "`import railstab` does not load the vehicle schema and the numba kernels "
+                "until `railstab.load` is called",
+    "railstab.cli": "each command imports its method, study and figures when it runs, so that "
+                    "`railstab --help`, a bad option and the light commands (hertz, creep) "
+                    "start without the methods, Dask and matplotlib (1.2 s of CPU against "
+                    "1.9-2.5 s with them)",
+}
+
 TOP_RANK = {name: rank for rank, layer in enumerate(LAYERS) for name in layer.names}
 ANALYSIS_RANK = {name: rank for rank, layer in enumerate(ANALYSIS) for name in layer.names}
 
@@ -123,5 +135,8 @@ def markdown() -> str:
               "below it.", ""]
     lines += _table("part of `analysis`", "analysis.", ANALYSIS)
     lines += ["", "The root `railstab/__init__.py` and `railstab/__main__.py` are a facade above "
-              "every layer; from below, only `__version__` may be taken from the root."]
+              "every layer; from below, only `__version__` may be taken from the root.", "",
+              "Every import is at module level, except in these modules (and why):", ""]
+    lines += [f"- `{module}`: {why};" if i < len(DEFERRED) - 1 else f"- `{module}`: {why}."
+              for i, (module, why) in enumerate(DEFERRED.items())]
     return "\n".join(lines) + "\n"

@@ -22,6 +22,7 @@ from typing import Any
 from .. import limits
 from ..vehicle.load import load
 from .linear import KMH, critical_speed
+from .nonlinear.search import bisection
 from .quasilinear import quasilinear_critical_speed, refine_fold
 from .results import error_pct, kmh_or_none
 
@@ -31,8 +32,6 @@ def compare_methods(model: Any, clearances: Iterable[float], overrides: Iterable
                     nonlinear: bool = True, nonlinear_tol: float = 0.1,
                     progress: Callable[[str], None] | None = None) -> list[dict[str, Any]]:
     """Rows of critical speeds [km/h] and errors [%] per clearance [m] (see module doc)."""
-    from .nonlinear.search import bisection
-
     values = [float(c) for c in clearances]
     limits.check_count("clearances", len(values), limits.MAX_CLEARANCES, "clearances",
                        " (one bisection each)")

@@ -6,6 +6,11 @@ written) into one line on stderr and exit code 2, never a traceback; an interrup
 SIGTERM, which is handled like Ctrl-C) stops every worker process, prints one line (for a study,
 saying that its journal holds the finished points and that ``--resume`` continues) and exits
 with 130 (SIGINT) or 143 (SIGTERM). The guarantees are listed in ``docs/reliability.md``.
+
+Each command imports its method, study and figures inside its function, when it runs: this is
+what keeps ``railstab --help``, a bad option and the light commands from loading the methods,
+Dask and matplotlib (``railstab._layers.DEFERRED``; nowhere else in the package is an import
+inside a function).
 """
 
 from __future__ import annotations

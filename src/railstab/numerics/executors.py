@@ -53,6 +53,8 @@ from concurrent.futures import FIRST_COMPLETED, Executor, Future, ProcessPoolExe
 from contextlib import contextmanager
 from typing import Any
 
+from .. import limits
+
 
 class SerialExecutor(Executor):
     """An executor that runs every task at once in the calling process."""
@@ -165,8 +167,6 @@ def check_workers(workers: int | None, points: int | None = None) -> int:
     the count is also cut to the number of points, since more workers than tasks only cost
     their start.
     """
-    from .. import limits
-
     cores = os.cpu_count() or 1
     if workers is None:
         n = cores

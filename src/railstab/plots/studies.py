@@ -12,6 +12,8 @@ from typing import Any
 import numpy as np
 from matplotlib.figure import Figure
 
+from ..geometry.tables import COL_DELTA_R
+from ..vehicle.spec import VEHICLE
 from .figure import subplots
 
 #: how each non-ok status is marked: (marker, colour, legend text)
@@ -26,8 +28,6 @@ FAILURE_MARKS = {
 def unit_of(key: str) -> str:
     """The SI unit of a parameter key, from the docs of the vehicle-file schema ("" if none)."""
     import re
-
-    from ..vehicle.spec import VEHICLE
 
     spec, fld = VEHICLE, None
     for part in key.split("."):
@@ -275,8 +275,6 @@ def plot_chart_vs_radius(result, title: str = "") -> Figure:
 
 def plot_contact_geometry(table, conicity, title: str = "") -> Figure:
     """Δr(y) of a contact table and the equivalent conicity tanγe(ŷ) (a ``ConicityResult``)."""
-    from ..geometry.tables import COL_DELTA_R
-
     fig, axes = subplots(1, 2, figsize=(12, 4.3), dpi=130, layout="constrained")
     y = table.y * 1e3
     axes[0].plot(y, table.data[:, COL_DELTA_R] * 1e3, color="k", lw=1.3)

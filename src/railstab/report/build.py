@@ -25,9 +25,20 @@ from typing import Any
 
 import numpy as np
 
+from .. import __version__
+from ..analysis.linear import critical_speed, eigen_sweep
+from ..analysis.nonlinear.search import bisection
+from ..analysis.quasilinear import quasilinear_branch, quasilinear_critical_speed, quasilinear_point
+from ..analysis.quasilinear.fold import amplitude_range
+from ..geometry import equivalent_conicity
+from ..plots.figure import save_figure
+from ..plots.linear import plot_eigen_sweep
+from ..plots.quasilinear import plot_branch, plot_convergence
+from ..plots.studies import plot_contact_geometry
 from ..records import write_text
 from ..studies.journal import canonical_json, fingerprint
 from ..studies.keys import base_parameters
+from ..vehicle.model import build_model
 from . import html as H
 
 Log = Callable[[str], None]
@@ -62,8 +73,6 @@ def versions() -> dict[str, str]:
     import numba
     import scipy
 
-    from .. import __version__
-
     return {"railstab": __version__, "numpy": np.__version__, "scipy": scipy.__version__,
             "numba": numba.__version__, "matplotlib": matplotlib.__version__,
             "python": platform.python_version(), "platform": platform.platform()}
@@ -77,8 +86,6 @@ def input_hash(params: dict[str, Any]) -> str:
 def _nonlinear(model, budget_s: float, log: Log):
     """Nonlinear critical speed (bisection) or None, with a note; stops when the estimate of
     the search's time exceeds ``budget_s``."""
-    from ..analysis.nonlinear.search import bisection
-
     t0 = time.perf_counter()
 
     def progress(record, done, planned):
@@ -100,11 +107,6 @@ def compute_report(model: Any, overrides: Any = (), *, amplitude: float | None =
                    amplitudes: Any = None, nonlinear: bool = True, budget_s: float = 180.0,
                    log: Log | None = None) -> ReportData:
     """Run the analyses of the report (linear, quasilinear, branch, nonlinear, geometry)."""
-    from ..analysis.linear import critical_speed, eigen_sweep
-    from ..analysis.quasilinear import quasilinear_branch, quasilinear_critical_speed
-    from ..geometry import equivalent_conicity
-    from ..vehicle.model import build_model
-
     say = log or (lambda text: None)
     params = base_parameters(model, overrides)
     amps = None if amplitudes is None else np.asarray(amplitudes, dtype=float)
@@ -127,14 +129,10 @@ def compute_report(model: Any, overrides: Any = (), *, amplitude: float | None =
     # warm-starts each point from the last, so its final point takes a step or two)
     conv = None
     if ql.critical_speed_ms is not None and ql.amplitude_m is not None:
-        from ..analysis.quasilinear import quasilinear_point
-
         conv = quasilinear_point(vm, ql.critical_speed_ms, ql.amplitude_m)
     branch = (quasilinear_branch(vm, amps) if amps is not None and amps.size >= 3
               else ql.branch)
     if branch is None:  # at one amplitude: the branch over the automatic range
-        from ..analysis.quasilinear.fold import amplitude_range
-
         a0, a1, _ = amplitude_range(vm)
         branch = quasilinear_branch(vm, np.geomspace(a0, a1, 12))
     times["quasilinear"] = time.perf_counter() - t
@@ -287,11 +285,6 @@ def render(data: ReportData, figures: dict[str, Path]) -> str:
 
 def draw(data: ReportData, directory: Path) -> dict[str, Path]:
     """The report's figures as PNG files in ``directory``."""
-    from ..plots.figure import save_figure
-    from ..plots.linear import plot_eigen_sweep
-    from ..plots.quasilinear import plot_branch, plot_convergence
-    from ..plots.studies import plot_contact_geometry
-
     d = Path(directory)
     name = data.model.name
     figures = {"geometry": plot_contact_geometry(data.model.contact.table, data.conicity,

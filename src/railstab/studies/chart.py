@@ -33,8 +33,11 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from .. import limits
+from ..geometry import equivalent_conicity
+from ..geometry.profile_io import load_profile
 from ..numerics.executors import describe, run_tasks, study_executor
 from ..records import finite_or_none, write_csv, write_json
+from ..vehicle.load import load, read_parameters
 from .keys import base_parameters
 from .points import PRELOAD, Method, PointTask, evaluate_point
 
@@ -137,8 +140,6 @@ def chart_cases(wheels: Sequence[str], rails: Sequence[str],
     """The cases of a chart (see the module docstring), each profile checked to load; with
     ``radii`` [m] (``inf`` for straight track) every case in every curve of that ``cant``
     [rad]."""
-    from ..geometry.profile_io import load_profile
-
     wheels = [str(w).strip() for w in wheels]
     if not wheels or any(not w for w in wheels):
         raise ValueError(f"--wheels: give at least one wheel profile, got {list(wheels)!r}")
@@ -211,9 +212,6 @@ def evaluate_chart_point(task: ChartTask) -> dict[str, Any]:
     """The equivalent conicity of the case and its critical speed by the point's method (a
     row of :func:`~railstab.studies.points.evaluate_point` with ``tan_gamma_e``,
     ``flange_contact_mm``); never raises."""
-    from ..geometry import equivalent_conicity
-    from ..vehicle.load import load
-
     extra: dict[str, Any] = {"tan_gamma_e": None, "flange_contact_mm": None}
     try:
         model = load(task.point.params, list(task.point.overrides))
@@ -360,7 +358,6 @@ def stability_chart(model: Any, wheels: Sequence[str], rails: Sequence[str], *,
                        "points (cases x methods)", " of one chart")
     user = list(overrides)
     base = base_parameters(model, user)
-    from ..vehicle.load import read_parameters
 
     for c in cases:  # every case a valid vehicle file before any work (schema only)
         try:

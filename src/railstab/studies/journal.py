@@ -25,6 +25,8 @@ import os
 from pathlib import Path
 from typing import Any
 
+from .. import __version__
+
 try:  # POSIX; elsewhere the journal is not locked
     import fcntl
 except ImportError:  # pragma: no cover
@@ -72,8 +74,6 @@ class Journal:
 
     def __init__(self, path: Path, kind: str, study: dict[str, Any], fp: str,
                  resume: bool = False) -> None:
-        from .. import __version__
-
         self.path = Path(path)
         self.kind = kind
         self.fingerprint = fp

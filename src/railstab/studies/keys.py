@@ -25,7 +25,10 @@ import numpy as np
 
 from .. import limits
 from ..vehicle.keys import children, is_number, match
-from ..vehicle.schema import apply_override
+from ..vehicle.load import read_parameters
+from ..vehicle.model import build_model
+from ..vehicle.schema import apply_override, validate
+from ..vehicle.spec import VEHICLE
 
 
 def resolve(params: dict[str, Any], key: str) -> list[str]:
@@ -227,9 +230,6 @@ def base_parameters(model: Any, overrides: Any = ()) -> dict[str, Any]:
     ``VehicleModel``) with ``overrides`` applied; the model is built once here, so that an
     inconsistent model fails before any work starts (and a real profile's contact table is
     built, and cached, in the calling process)."""
-    from ..vehicle.load import read_parameters
-    from ..vehicle.model import build_model
-
     if hasattr(model, "params") and hasattr(model, "dof_names"):
         model = model.params
     params = read_parameters(model, overrides)
@@ -240,9 +240,6 @@ def base_parameters(model: Any, overrides: Any = ()) -> dict[str, Any]:
 def check_values(params: dict[str, Any], key: str, paths: list[str], values: Any,
                  option: str = "--param") -> None:
     """Every value must give a valid model (schema checks: > 0, >= 0 ...), before any work."""
-    from ..vehicle.schema import validate
-    from ..vehicle.spec import VEHICLE
-
     for v in np.atleast_1d(values):
         try:
             validate(apply(params, assignments(paths, float(v))), VEHICLE)

@@ -37,6 +37,9 @@ import numpy as np
 from .. import limits
 from ..numerics.executors import describe, run_tasks, study_executor
 from ..records import write_csv, write_json, write_text
+from ..vehicle.load import to_yaml
+from ..vehicle.schema import validate
+from ..vehicle.spec import VEHICLE
 from .journal import Journal, NullJournal, fingerprint
 from .keys import (
     Constraint,
@@ -202,8 +205,6 @@ class OptimisationResult:
 
     def write(self, directory: Path) -> dict[str, Path]:
         """history.csv, result.json and best.yaml (the best model as a vehicle file)."""
-        from ..vehicle.load import to_yaml
-
         d = Path(directory)
         d.mkdir(parents=True, exist_ok=True)
         rows = self.history_rows()
@@ -399,8 +400,6 @@ def optimise(model: Any, bounds: Mapping[str, tuple[float, float]],
     if best is None:
         raise ValueError("optimise: no feasible design was evaluated")
     best_x = design.values(best["x"])
-    from ..vehicle.schema import validate
-    from ..vehicle.spec import VEHICLE
 
     best_params = validate(apply(base, list(design.overrides(best["x"]))), VEHICLE)
     result = OptimisationResult(

@@ -31,7 +31,13 @@ from typing import Any
 import numpy as np
 
 from ..analysis.linear.critical import V_MAX, V_MIN
+from ..analysis.linear.curve import critical_speed_in_curve
+from ..analysis.nonlinear import Perturbation, search
+from ..analysis.nonlinear.runs import RunOptions
+from ..analysis.quasilinear import quasilinear_critical_speed
+from ..numerics.executors import SerialExecutor, single_threaded_blas
 from ..records import finite_or_none
+from ..vehicle.load import load
 
 METHODS = ("linear", "quasilinear", "fold", "nonlinear")
 STATUSES = ("ok", "not_converged", "stable", "unstable", "error")
@@ -198,16 +204,12 @@ def _compute(model, method: Method):
     lo, hi = method.speed_range
     curve = model.curve  # the vehicle file's track section (a study's track.radius axis)
     if name == "linear":
-        from ..analysis.linear.curve import critical_speed_in_curve
-
         return critical_speed_in_curve(model, curve, v_min=lo, v_max=hi,
                                        **_tol(method, "tol")), {}
     if curve is not None and not curve.is_straight and name != "nonlinear":
         raise ValueError(f"track.radius: the {name} method in a curve is not implemented yet "
                          "(linear and nonlinear are)")
     if name in ("quasilinear", "fold"):
-        from ..analysis.quasilinear import quasilinear_critical_speed
-
         amps = method.amplitudes
         r = quasilinear_critical_speed(model, method.amplitude, v_min=lo, v_max=hi,
                                        amplitudes=(min(amps), max(amps)) if amps else None,
@@ -222,10 +224,6 @@ def _compute(model, method: Method):
 
 
 def _nonlinear(model, method: Method):
-    from ..analysis.nonlinear import Perturbation, search
-    from ..analysis.nonlinear.runs import RunOptions
-    from ..numerics.executors import SerialExecutor
-
     pert = None
     if method.perturbation is not None:
         pert = Perturbation(method.perturbation)
@@ -246,11 +244,7 @@ def evaluate_point(task: PointTask) -> dict[str, Any]:
     ``converged``, ``status``, ``message``, ``elapsed_s``, ``pid`` (and method extras such as
     ``iterations`` or ``fold_amplitude_m``).
     """
-    from ..vehicle.load import load
-
     if os.getpid() != task.origin_pid:  # a worker: parallel over points, not inside BLAS
-        from ..numerics.executors import single_threaded_blas
-
         single_threaded_blas()
     _trace(task)
     t0 = time.perf_counter()

@@ -50,6 +50,8 @@ from typing import Any
 from ..numerics.executors import describe, run_tasks, study_executor
 from ..records import write_csv, write_json
 from ..vehicle.elements import element_types, section_names, section_types
+from ..vehicle.schema import validate
+from ..vehicle.spec import VEHICLE
 from .journal import Journal, NullJournal, fingerprint, journal_path
 from .keys import apply, base_parameters, is_number, resolve
 from .points import PRELOAD, Method, PointTask, evaluate_point
@@ -299,8 +301,6 @@ def sensitivity(model: Any, method: str | Method = "quasilinear", amplitude: flo
     pars = parameters_for(base, keys) if keys else eligible_parameters(base, group)
     if not pars:
         raise ValueError("sensitivity: the model has no eligible parameter")
-    from ..vehicle.schema import validate
-    from ..vehicle.spec import VEHICLE
 
     for par in pars:
         for factor in (1.0 + h, 1.0 - h):

@@ -21,7 +21,11 @@ from typing import Any
 
 import numpy as np
 
+from ..geometry import build_contact_table
+from ..geometry.external import read_external_table
+from ..geometry.profile_io import load_profile
 from ..geometry.tables import ContactTable
+from ..geometry.wear import interpolate_wear
 from .wheel_rail import WheelRailContact, make_contact
 
 
@@ -56,8 +60,6 @@ def wheel_profile(wheel: str, worn: str | None, wear: float):
         return wheel
     if not worn:
         raise ValueError(f"contact.wear: {wear!r} needs contact.wheel_worn (the worn profile)")
-    from ..geometry.profile_io import load_profile
-    from ..geometry.wear import interpolate_wear
 
     return interpolate_wear(load_profile(wheel, "wheel"), load_profile(worn, "wheel"), wear)
 
@@ -68,8 +70,6 @@ def _real_table(wheel: str, rail: str, gauge: float, inclination: float, flange_
                 load: float = DEFAULT_ELASTIC_WHEEL_LOAD, eps: float = 0.55,
                 young: float = 2.1e11, nu: float = 0.28, worn: str | None = None,
                 wear: float = 0.0) -> ContactTable:
-    from ..geometry import build_contact_table
-
     wheel = wheel_profile(wheel, worn, wear)
     elastic = ({"wheel_load": load, "penetration_ratio": eps, "young_modulus": young,
                 "poisson_ratio": nu} if model == "elastic" else {})
@@ -81,8 +81,6 @@ def _real_table(wheel: str, rail: str, gauge: float, inclination: float, flange_
 @lru_cache(maxsize=8)
 def _external_table(path: str, table_format: str, dy: float | None, mtime: float
                     ) -> ContactTable:
-    from ..geometry.external import read_external_table
-
     return read_external_table(path, table_format, dy=dy)
 
 

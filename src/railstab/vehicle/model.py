@@ -17,6 +17,9 @@ from typing import Any
 
 import numpy as np
 
+from .._checks import positive
+from ..track.curve import Curve
+from .contact_geometry import contact_element
 from .elements import build_elements, section_names
 from .elements.base import BuildContext, NonlinearElement, TaylorFace
 from .kinematics import GROUND, BodyFrame, dof_vector, point_matrix
@@ -162,8 +165,6 @@ class VehicleModel:
     def curve(self):
         """The curve of the vehicle file's ``track`` section (a
         :class:`railstab.track.curve.Curve`), None on straight track."""
-        from ..track.curve import Curve
-
         track = self.params.get("track") or {}
         radius = track.get("radius")
         if radius is None:
@@ -248,8 +249,6 @@ class VehicleModel:
         matrices: their states make the linearised model first order (see
         :func:`railstab.analysis.linear.state_matrix`).
         """
-        from .._checks import positive
-
         v = positive("speed", speed)
         k_nl, c_nl, c_nl_v = self._taylor_parts
         return self.mass, self.damping + c_nl_v / v + c_nl, self.stiffness + k_nl
@@ -331,7 +330,6 @@ def build_model(raw: dict[str, Any], table_factory=None) -> VehicleModel:
             + 2.0 * cpl["bending_stiffness"] * np.outer(bend, bend)
         stiffness += coupling
         k_bb += coupling
-    from .contact_geometry import contact_element
 
     loads = _wheel_loads(params)
     contact_params = params["contact"]

@@ -23,7 +23,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from ..._checks import positive
-from ...track.curve import Curve, steady
+from ...track.curve import Curve, rail_centre_distance, steady
 from ...vehicle.model import VehicleModel
 from ...vehicle.rhs import rhs_parameters, vehicle_rhs
 from ..curving import CurvingResult, curving_equilibrium
@@ -76,8 +76,6 @@ def curve_with_deficiency(radius: float, cant_deficiency: float, speed: float,
     """The curve of ``radius`` [m] whose cant gives the cant deficiency ``cant_deficiency``
     [m over the rail-centre distance] at ``speed`` [m/s] (EN 13803: h = b_c V²/(g R) - h_d),
     its cant at least 0; ``ValueError`` beyond 180 mm of cant."""
-    from ...track.curve import rail_centre_distance
-
     b = rail_centre_distance(gauge)
     phi = max(0.0, speed**2 / (gravity * abs(radius)) - cant_deficiency / b)
     return Curve(radius, phi, gauge=gauge)

@@ -24,6 +24,7 @@ from typing import Any
 import numpy as np
 
 from ..._checks import positive
+from ...vehicle.load import as_model
 from ...vehicle.model import VehicleModel
 
 KMH = 3.6
@@ -224,8 +225,6 @@ class EigenAnalysis:
 def eigen(model: VehicleModel, speed: float) -> EigenAnalysis:
     """Eigen-analysis of the Taylor-linearised model at ``speed`` [m/s] (``model``: a
     VehicleModel, or what :func:`railstab.vehicle.load.as_model` takes)."""
-    from ...vehicle.load import as_model
-
     model = as_model(model)
     v = positive("speed", speed)
     lam, vec = np.linalg.eig(state_matrix(model, v))

@@ -43,7 +43,7 @@ from ..._checks import finite, positive
 from ...numerics.executors import SerialExecutor, n_workers
 from ...vehicle.load import load
 from ...vehicle.model import VehicleModel
-from ..linear.critical import V_MAX_REFERENCE
+from ..linear.critical import V_MAX_REFERENCE, critical_speed
 from .runs import (
     PERTURBATION_MARGIN,
     TABLE_FRACTION,
@@ -236,8 +236,6 @@ def bifurcation(model: VehicleModel, speeds: np.ndarray, perturbation: Perturbat
 
 
 def _linear(model: VehicleModel) -> float | None:
-    from ..linear.critical import critical_speed
-
     return critical_speed(model, v_max=V_MAX_REFERENCE).critical_speed_ms
 
 

@@ -43,7 +43,7 @@ from ..._checks import positive
 from ...numerics.executors import n_workers
 from ...numerics.roots import bisect_bracket
 from ...vehicle.model import VehicleModel
-from ..linear.critical import V_MAX_REFERENCE
+from ..linear.critical import V_MAX_REFERENCE, critical_speed
 from ..results import CriticalSpeedResult
 from .runs import (
     RunOptions,
@@ -146,8 +146,6 @@ def linear_speed_range(model: VehicleModel, v_min: float | None, v_max: float | 
     ``V_MAX_REFERENCE``, :data:`FALLBACK_RANGE_MS`. V_lin is computed only when a default is
     needed.
     """
-    from ..linear.critical import critical_speed
-
     lin = None
     if v_min is None or v_max is None:
         lin = critical_speed(model, v_max=V_MAX_REFERENCE).critical_speed_ms

@@ -38,6 +38,7 @@ import numpy as np
 
 from ...vehicle.elements.base import HARMONIC_POINTS, HIGHEST_HARMONIC, Cycle, HarmonicFace
 from ...vehicle.model import VehicleModel
+from ..linear.modes import first_order_matrix
 
 #: relative change of frequency and speed within which a Jacobian of the higher-order balance
 #: is reused (an inexact Newton step)
@@ -136,8 +137,6 @@ class Balance:
         """The oscillatory eigenpairs (Im λ > 0) of the equivalent model
         ``M q'' + (C + c_eq) q' + (K + k_eq) q = 0``: eigenvalues [1/s] and state vectors
         (columns, first ``n`` rows = q)."""
-        from ..linear.modes import first_order_matrix
-
         lam, vec = np.linalg.eig(first_order_matrix(self.mass, self.damping + c_eq,
                                                     self.stiffness + k_eq))
         keep = lam.imag > 1e-6 * np.abs(lam)

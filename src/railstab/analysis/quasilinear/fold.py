@@ -28,6 +28,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ...geometry.build import flange_contact
+from ...geometry.tables import COL_DELTA_R
 from ...vehicle.model import VehicleModel
 from ..criterion import HUNTING_AMPLITUDE
 from .balance import Balance, Motion
@@ -103,8 +105,6 @@ def amplitude_range(model: VehicleModel) -> tuple[float, float, float | None]:
     ``TABLE_SHARE`` of the contact table's half width. The flange clearance is the amplitude of
     the seed paper's rule (None without a flange).
     """
-    from ...geometry.build import flange_contact
-
     contact = model.contact
     half = float(min(-contact.table.y_min, contact.table.y_max))
     cap = TABLE_SHARE * half
@@ -157,8 +157,6 @@ def harmonic_conicity(table, amplitudes: np.ndarray) -> np.ndarray:
     rolling-radius difference over y = A sin θ, for every amplitude [m] (EN 15302's harmonic
     linearisation of Δr, written here without its monotonicity check: a Δr that falls
     somewhere gives a lower or negative value, not an error)."""
-    from ...geometry.tables import COL_DELTA_R
-
     theta = (np.arange(CONICITY_PHASES) + 0.5) * (2.0 * np.pi / CONICITY_PHASES)
     s = np.sin(theta)
     y = np.outer(amplitudes, s)

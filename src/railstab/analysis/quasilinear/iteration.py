@@ -25,6 +25,7 @@ from typing import Any
 
 import numpy as np
 
+from ..linear.modes import HUNTING_ENERGY_SHARE, KINEMATIC_LIMIT, modes_of
 from .balance import Balance, Motion
 from .hopf import EigenPair, newton_pair
 
@@ -274,8 +275,6 @@ def rival_mode(balance: Balance, state: State) -> State | None:
     :func:`~railstab.analysis.linear.modes.hunting_mode_of`); the one of lowest damping ratio
     is returned.
     """
-    from ..linear.modes import HUNTING_ENERGY_SHARE, KINEMATIC_LIMIT, modes_of
-
     if state.stiffness is None or state.damping is None:
         return None
     n = balance.n

@@ -31,7 +31,8 @@ import numpy as np
 
 from ..._checks import positive
 from ...vehicle.model import VehicleModel
-from ..linear.modes import KMH, Mode, modes_of
+from ..linear.critical import critical_speed
+from ..linear.modes import KMH, Mode, eigen, hunting_mode_of, modes_of
 from .balance import DEFAULT_HARMONICS, Balance, Motion
 from .iteration import DEFAULT_MAX_ITER, DEFAULT_TOL, Outcome, State, iterate
 
@@ -130,9 +131,6 @@ def taylor_start(model: VehicleModel, balance: Balance, v_min: float, v_max: flo
     """The start at the Hopf point of the Taylor-linearised model (the mode that becomes
     unstable there), or at ``v_max`` from its hunting mode when it is stable in range; also
     returns the linear :class:`~railstab.analysis.linear.critical.CriticalSpeed`."""
-    from ..linear.critical import critical_speed
-    from ..linear.modes import eigen
-
     lin = critical_speed(model, v_min=v_min, v_max=v_max)
     if lin.critical_speed_ms is not None and lin.mode is not None:
         return start_state(model, balance, lin.mode, lin.critical_speed_ms), lin
@@ -162,8 +160,6 @@ def harmonic_start(model: VehicleModel, balance: Balance, state: State, speed: f
     equivalent model at ``speed`` [m/s] over a cycle of ``HARMONIC_START_AMPLITUDE`` is taken
     instead, ``HARMONIC_START_PASSES`` times from the last one (the first from ``state``'s
     shape): the describing functions of that amplitude see the average slope of the jump."""
-    from ..linear.modes import hunting_mode_of
-
     q = state.motion.amplitudes[0]
     omega = state.motion.omega
     found = None
@@ -243,8 +239,6 @@ def _start(model: VehicleModel, balance: Balance, start: Any, speed: float) -> S
 
 
 def _taylor_mode(model: VehicleModel, speed: float) -> Mode:
-    from ..linear.modes import eigen
-
     analysis = eigen(model, speed)
     if not analysis.modes:
         raise ValueError(f"quasilinear: no oscillatory mode at {speed:.6g} m/s")

@@ -37,7 +37,10 @@ from typing import Any
 import numpy as np
 
 from ... import _checks
+from ...track import get_spectrum
+from ...vehicle.load import load
 from ...vehicle.model import VehicleModel
+from ..linear.modes import state_matrix
 
 #: the standard deviation the iteration starts from [m]
 START_SIGMA = 1.0e-3
@@ -75,8 +78,6 @@ class RandomResponse:
 
 
 def _linearised(model: VehicleModel, sigma: float) -> VehicleModel:
-    from ...vehicle.load import load
-
     params = dict(model.params)
     params["contact"] = dict(params["contact"], linearisation="gaussian",
                              linearisation_amplitude=float(sigma))
@@ -88,8 +89,6 @@ def linear_response(model: VehicleModel, speed: float, omega_spatial: np.ndarray
     """Transfer functions from the track's lateral alignment at the leading wheelset to each
     wheelset's displacement relative to its rails (k, n_Ω) [-] and to its ΣY (k, n_Ω) [N/m], at
     the wavenumbers ``omega_spatial`` [rad/m], for the Taylor-linearised ``model``."""
-    from ..linear.modes import state_matrix
-
     n, size = model.n_dof, model.n_states
     a = state_matrix(model, speed)
     minv = np.linalg.inv(model.mass)
@@ -136,9 +135,6 @@ def random_response(model: VehicleModel, speed: float, spectrum: str = "erri-hig
     in ``max_iterations`` or the linearised model is unstable at ``speed`` (no stationary
     response: then the rms is infinite and reported as NaN).
     """
-    from ...track import get_spectrum
-    from ..linear.modes import state_matrix
-
     v = _checks.positive("speed", speed)
     spec = get_spectrum(spectrum)
     lo, hi = float(band[0]), float(band[1])

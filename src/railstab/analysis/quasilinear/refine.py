@@ -26,6 +26,7 @@ from ...numerics.roots import bisect_bracket
 from ...vehicle.elements.base import Cycle
 from ...vehicle.model import VehicleModel
 from ..criterion import HuntingCriterion
+from ..nonlinear.simulation import simulate
 from ..results import CriticalSpeedResult
 from .branch import QuasilinearBranch
 from .point import QuasilinearPoint
@@ -113,8 +114,6 @@ def refine_fold(model: VehicleModel, branch: QuasilinearBranch, *,
         ``critical_speed_ms`` None (not converged) when the branch has no fold or the
         widened bracket does not hold the change from decaying to hunting.
     """
-    from ..nonlinear.simulation import simulate
-
     crit = criterion or HuntingCriterion()
     fold = branch.fold_speed_ms
     settings = {"relative_bracket": bracket, "relative_tolerance": tolerance,
