@@ -222,6 +222,39 @@ def test_imports_inside_functions_only_where_declared():
     assert used == set(_layers.DEFERRED)  # every declared module still needs it
 
 
+def module_table() -> dict[str, str]:
+    """The rows of the module table of docs/architecture.md: package -> its modules' cell."""
+    rows = {}
+    for line in DOC.read_text().split("## Modules", 1)[1].split("\n## ", 1)[0].splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if len(cells) == 2 and cells[0] not in ("package", "---"):
+            rows[cells[0].strip("`")] = cells[1]
+    return rows
+
+
+def test_architecture_page_names_every_module():
+    rows = module_table()
+    missing = []
+    for key, cell in rows.items():
+        if key == "the bottom":
+            names = [p.stem for p in PACKAGE.glob("*.py")
+                     if p.name not in ("__init__.py", "__main__.py")]
+        else:
+            folder = PACKAGE / key
+            assert (folder / "__init__.py").is_file(), f"no package {key}"
+            names = [p.stem for p in folder.glob("*.py") if p.name != "__init__.py"]
+            names += [f"{p.name}/" for p in folder.iterdir() if (p / "__init__.py").is_file()
+                      and f"{key}{p.name}/" not in rows]
+        missing += [f"{key}{n}" for n in names if n not in ("__main__",)
+                    and f"`{n}`" not in cell]
+    packages = {f"{p.parent.relative_to(PACKAGE).as_posix()}/"
+                for p in PACKAGE.rglob("__init__.py") if p.parent != PACKAGE}
+    nested = {k for k in packages if any(k.startswith(r) and k != r and
+                                         f"`{k[len(r):]}`" in rows[r] for r in rows)}
+    assert not missing, "modules missing from docs/architecture.md:\n" + "\n".join(missing)
+    assert packages - nested <= set(rows), sorted(packages - nested - set(rows))
+
+
 def test_no_import_cycles():
     graph = import_graph()
     assert sum(len(v) for v in graph.values()) > 300  # the scan sees the package's imports
