@@ -61,9 +61,9 @@ FACADE = ("railstab", "railstab.__main__")
 #: the only name a layer may take from the root package
 ROOT_EXPORTS = ("__version__",)
 
-#: the only modules that import railstab inside functions, and the cost it avoids; everywhere
-#: else every import is at module level (a function-level import hides the dependency from the
-#: reader and, as the import cycles once did, from the layering)
+#: the only modules that import railstab's own modules inside functions, and the cost it
+#: avoids; everywhere else they are imported at module level (an import inside a function
+#: hides a dependency from the reader: the package's former import cycles were hidden so)
 DEFERRED: dict[str, str] = {
     "railstab": "`import railstab` does not load the vehicle schema and the numba kernels "
                 "until `railstab.load` is called",

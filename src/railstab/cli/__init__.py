@@ -9,8 +9,8 @@ with 130 (SIGINT) or 143 (SIGTERM). The guarantees are listed in ``docs/reliabil
 
 Each command imports its method, study and figures inside its function, when it runs: this is
 what keeps ``railstab --help``, a bad option and the light commands from loading the methods,
-Dask and matplotlib (``railstab._layers.DEFERRED``; nowhere else in the package is an import
-inside a function).
+Dask and matplotlib (``railstab._layers.DEFERRED``; nowhere else does the package import its own
+modules inside a function).
 """
 
 from __future__ import annotations

@@ -53,6 +53,7 @@ Kalker, J. J. (1990), *Three-dimensional elastic bodies in rolling contact*, Klu
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from pathlib import Path
 from typing import Any
@@ -293,8 +294,6 @@ def _own_table(path: Path, dy: float | None) -> ContactTable:
     meta = dict(table.meta)
     meta.update({"kind": "external", "format": "railstab", "file": str(path),
                  "profiles_kind": table.meta.get("kind")})
-    import dataclasses
-
     return dataclasses.replace(table, meta=meta)
 
 

@@ -7,6 +7,7 @@ Speeds are drawn in km/h; parameters in their SI units (the key names them).
 
 from __future__ import annotations
 
+import re
 from typing import Any
 
 import numpy as np
@@ -27,8 +28,6 @@ FAILURE_MARKS = {
 
 def unit_of(key: str) -> str:
     """The SI unit of a parameter key, from the docs of the vehicle-file schema ("" if none)."""
-    import re
-
     spec, fld = VEHICLE, None
     for part in key.split("."):
         if part in spec:

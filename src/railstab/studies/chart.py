@@ -30,6 +30,7 @@ import math
 import time
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 from .. import limits
@@ -287,8 +288,6 @@ class ChartResult:
 
     def write(self, path) -> None:
         """``.csv`` (rows) or ``.json`` (:meth:`to_dict`), atomically."""
-        from pathlib import Path
-
         path = Path(path)
         if path.suffix.lower() == ".json":
             write_json(path, self.to_dict())

@@ -14,9 +14,11 @@ ellipse and Kalker coefficients where it has them.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Callable
 from functools import lru_cache
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -88,9 +90,6 @@ def external_table(params: dict[str, Any]) -> ContactTable:
     """The external contact table of ``profile: table`` (``table_file``, ``table_format``),
     memoised per process and file version; ``table_normal_load: false`` gives N = Q / cos γ
     instead of its normal loads, ``table_wheel_load`` sets the static load they belong to."""
-    import dataclasses
-    from pathlib import Path
-
     name = params.get("table_file")
     if not name:
         raise ValueError("contact.table_file: missing (profile: table needs the path of a "
