@@ -1,29 +1,10 @@
-"""The package's architecture: imports point down the layers, no module takes another's private
-names.
+"""The package's architecture: imports point down the layers, no import cycle, no module takes
+another's private names.
 
-Layers of ``src/railstab``, top to bottom. A module may import from its own package and from any
-package below it; packages on the same line are siblings and do not import each other::
-
-    cli                      the command line: parse, call, print
-    report                   the HTML report
-    plots                    figures from computed results
-    io                       quantities with units on the command line
-    studies                  sweeps, sensitivities, optimisation over model parameters
-    analysis, validation     the three methods; the independent NumPy oracle
-    vehicle                  bodies, suspension elements, wheelsets -> the model; vehicle files
-    geometry, track          profiles, contact search, contact tables, conicity; track
-                             irregularities (spectra, realisations, measured records)
-    contact                  Hertz, Kalker, creep-force laws
-    numerics                 integrators, root finding, executors: no physics
-    units, _checks, records, limits
-                             unit tables, argument checks, JSON text, CSV and atomic output
-                             files, the size limits of the work accepted
-
-``io`` sits above ``studies`` because only the CLI parses units; vehicle files are read in the
-vehicle layer (``railstab.vehicle.load``), since the methods and the studies take any model
-argument, a file path included. The root ``railstab/__init__.py`` is a facade above every layer
-(and so is ``railstab/__main__.py``, ``python -m railstab``); from below, only ``__version__``
-may be taken from it.
+The layers (and the order of the parts of ``analysis``) are declared once, in
+:mod:`railstab._layers`; ``docs/architecture.md`` shows them in a table written from it by
+``tools/architecture_doc.py`` (checked here). Every import is checked, at module level and
+inside functions alike.
 
 One sanctioned edge up: the ``plot()`` method of a result imports its drawing function from
 ``plots`` inside its body (compute -> result -> plot, as python-control's results do; lazily,
@@ -32,8 +13,8 @@ from below, and not at module level.
 
 Private names: a name with a leading underscore is used only in the module that defines it.
 No module of ``src``, ``tests`` or ``bench`` imports one from another module or reaches one as
-``module._name``. The private module ``_checks`` is the bottom layer itself and is imported as a
-module.
+``module._name``. The private modules ``_checks`` and ``_layers`` are in the bottom layer and
+are imported as modules.
 """
 
 from __future__ import annotations
@@ -43,26 +24,16 @@ from pathlib import Path
 
 import pytest
 
+from railstab import _layers
+
 REPO = Path(__file__).resolve().parents[1]
 SRC = REPO / "src"
 PACKAGE = SRC / "railstab"
 
-LAYERS: tuple[tuple[str, ...], ...] = (
-    ("cli",),
-    ("report",),
-    ("plots",),
-    ("io",),
-    ("studies",),
-    ("analysis", "validation"),
-    ("vehicle",),
-    ("geometry", "track"),
-    ("contact",),
-    ("numerics",),
-    ("units", "_checks", "records", "limits"),
-)
-RANK = {name: rank for rank, group in enumerate(LAYERS) for name in group}
 #: private modules that are imported as modules (the bottom layer)
-PRIVATE_MODULES = {"railstab._checks"}
+PRIVATE_MODULES = {"railstab._checks", "railstab._layers"}
+DOC = REPO / "docs" / "architecture.md"
+BEGIN, END = "<!-- layers: begin (tools/architecture_doc.py) -->", "<!-- layers: end -->"
 
 
 def module_name(path: Path, root: Path) -> str:
@@ -108,48 +79,94 @@ def imports(source: str, module: str, is_package: bool):
                     yield node.lineno, target, alias.name
 
 
-def layer_of(module: str) -> str | None:
-    parts = module.split(".")
-    return parts[1] if len(parts) > 1 and parts[1] != "__main__" else None
-
-
 def plot_method_lines(source: str) -> set[int]:
-    """Lines of the imports inside the body of a method ``plot`` (the sanctioned edge up to
-    ``plots``: a result's figure, imported lazily)."""
+    """Lines of the imports inside the body of a class's method named
+    ``_layers.PLOT_METHOD[0]`` (the sanctioned edge up: a result's figure, imported lazily)."""
     lines: set[int] = set()
     for node in ast.walk(ast.parse(source)):
         if isinstance(node, ast.ClassDef):
             for item in node.body:
-                if isinstance(item, ast.FunctionDef) and item.name == "plot":
+                if isinstance(item, ast.FunctionDef) and item.name == _layers.PLOT_METHOD[0]:
                     lines |= {n.lineno for n in ast.walk(item)
                               if isinstance(n, (ast.Import, ast.ImportFrom))}
     return lines
 
 
 def layer_violations(source: str, module: str, is_package: bool) -> list[str]:
-    """Imports of ``module`` that point up the layers or sideways to a sibling package."""
-    own = layer_of(module)
-    if own is None:  # the root facade
-        return []
+    """Imports of ``module`` against :mod:`railstab._layers` (up, or sideways to a sibling)."""
     out = []
     lazy_plots = plot_method_lines(source)
     for line, target, name in imports(source, module, is_package):
-        other = layer_of(target)
-        if other == "plots" and line in lazy_plots:
+        if line in lazy_plots and _layers.part_of(target)[0] == _layers.PLOT_METHOD[1]:
             continue
-        if other is None:
-            if name != "__version__":
-                what = "the root package" if name is None else f"{name!r} from the root package"
-                out.append(f"{module}:{line} imports {what}")
-            continue
-        if other == own:
-            continue
-        if other not in RANK or own not in RANK:
-            out.append(f"{module}:{line}: {target} or {module} is in no declared layer")
-        elif RANK[other] <= RANK[own]:
-            kind = "a sibling" if RANK[other] == RANK[own] else "a higher layer"
-            out.append(f"{module}:{line} imports {target} ({kind}: {other} vs {own})")
+        why = _layers.violation(module, target, name)
+        if why is not None:
+            out.append(f"{module}:{line} {why}")
     return out
+
+
+def deferred_imports(source: str, module: str, is_package: bool) -> list[str]:
+    """The railstab imports inside the functions of ``module`` (``module:line target``)."""
+    lines = {node.lineno for fn in ast.walk(ast.parse(source))
+             if isinstance(fn, (ast.FunctionDef, ast.AsyncFunctionDef))
+             for node in ast.walk(fn) if isinstance(node, (ast.Import, ast.ImportFrom))}
+    lazy_plots = plot_method_lines(source)
+    return [f"{module}:{line} {target}" for line, target, _ in
+            imports(source, module, is_package) if line in lines
+            and not (line in lazy_plots
+                     and _layers.part_of(target)[0] == _layers.PLOT_METHOD[1])]
+
+
+def import_graph() -> dict[str, set[str]]:
+    """Module -> the railstab modules it imports (module level and inside functions)."""
+    graph: dict[str, set[str]] = {}
+    for path, module, is_package in sources(PACKAGE, SRC):
+        graph[module] = {target for _, target, _ in imports(path.read_text(), module,
+                                                              is_package) if target != module}
+    return graph
+
+
+def cycles(graph: dict[str, set[str]]) -> list[list[str]]:
+    """The import cycles of ``graph``: its strongly connected components of more than one
+    module (Tarjan 1972, iterative), each sorted."""
+    index: dict[str, int] = {}
+    low: dict[str, int] = {}
+    stack: list[str] = []
+    on_stack: set[str] = set()
+    found = []
+    for root in sorted(graph):
+        if root in index:
+            continue
+        work = [(root, iter(sorted(graph.get(root, ()))))]
+        index[root] = low[root] = len(index)
+        stack.append(root)
+        on_stack.add(root)
+        while work:
+            node, children = work[-1]
+            child = next(children, None)
+            if child is not None:
+                if child not in index:
+                    index[child] = low[child] = len(index)
+                    stack.append(child)
+                    on_stack.add(child)
+                    work.append((child, iter(sorted(graph.get(child, ())))))
+                elif child in on_stack:
+                    low[node] = min(low[node], index[child])
+                continue
+            work.pop()
+            if work:
+                low[work[-1][0]] = min(low[work[-1][0]], low[node])
+            if low[node] == index[node]:
+                component = []
+                while True:
+                    top = stack.pop()
+                    on_stack.discard(top)
+                    component.append(top)
+                    if top == node:
+                        break
+                if len(component) > 1:
+                    found.append(sorted(component))
+    return found
 
 
 def private_violations(source: str, module: str, is_package: bool) -> list[str]:
@@ -207,7 +224,93 @@ def test_every_package_is_in_a_layer():
     packages = {p.stem for p in PACKAGE.iterdir()
                 if (p.is_dir() and (p / "__init__.py").is_file())
                 or (p.suffix == ".py" and p.name not in ("__init__.py", "__main__.py"))}
-    assert packages == set(RANK)
+    assert packages == set(_layers.TOP_RANK)
+    parts = {p.stem for p in (PACKAGE / "analysis").iterdir()
+             if (p.is_dir() and (p / "__init__.py").is_file())
+             or (p.suffix == ".py" and p.name != "__init__.py")}
+    assert parts == set(_layers.ANALYSIS_RANK)
+
+
+def test_imports_inside_functions_only_where_declared():
+    found, used = [], set()
+    for path, module, is_package in sources(PACKAGE, SRC):
+        inside = deferred_imports(path.read_text(), module, is_package)
+        owner = next((d for d in _layers.DEFERRED if module == d or
+                      (d != "railstab" and module.startswith(d + "."))), None)
+        if owner is None:
+            found += inside
+        elif inside:
+            used.add(owner)
+    assert not found, "imports inside functions outside railstab._layers.DEFERRED:\n" + \
+        "\n".join(found)
+    assert used == set(_layers.DEFERRED)  # every declared module still needs it
+
+
+def module_table() -> dict[str, str]:
+    """The rows of the module table of docs/architecture.md: package -> its modules' cell."""
+    rows = {}
+    for line in DOC.read_text().split("## Modules", 1)[1].split("\n## ", 1)[0].splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if len(cells) == 2 and cells[0] not in ("package", "---"):
+            rows[cells[0].strip("`")] = cells[1]
+    return rows
+
+
+def test_architecture_page_names_every_module():
+    rows = module_table()
+    missing = []
+    for key, cell in rows.items():
+        if key == "the bottom":
+            names = [p.stem for p in PACKAGE.glob("*.py")
+                     if p.name not in ("__init__.py", "__main__.py")]
+        else:
+            folder = PACKAGE / key
+            assert (folder / "__init__.py").is_file(), f"no package {key}"
+            names = [p.stem for p in folder.glob("*.py") if p.name != "__init__.py"]
+            names += [f"{p.name}/" for p in folder.iterdir() if (p / "__init__.py").is_file()
+                      and f"{key}{p.name}/" not in rows]
+        missing += [f"{key}{n}" for n in names if n not in ("__main__",)
+                    and f"`{n}`" not in cell]
+    packages = {f"{p.parent.relative_to(PACKAGE).as_posix()}/"
+                for p in PACKAGE.rglob("__init__.py") if p.parent != PACKAGE}
+    nested = {k for k in packages if any(k.startswith(r) and k != r and
+                                         f"`{k[len(r):]}`" in rows[r] for r in rows)}
+    assert not missing, "modules missing from docs/architecture.md:\n" + "\n".join(missing)
+    assert packages - nested <= set(rows), sorted(packages - nested - set(rows))
+
+
+def test_no_import_cycles():
+    graph = import_graph()
+    assert sum(len(v) for v in graph.values()) > 300  # the scan sees the package's imports
+    found = cycles(graph)
+    assert not found, "import cycles:\n" + "\n".join(" <-> ".join(c) for c in found)
+
+
+@pytest.mark.parametrize(("graph", "expected"), [
+    ({"a": {"b"}, "b": {"c"}, "c": set()}, []),
+    ({"a": {"b"}, "b": {"a"}, "c": {"a"}}, [["a", "b"]]),
+    ({"a": {"b"}, "b": {"c"}, "c": {"a", "d"}, "d": {"e"}, "e": {"d"}}, [["d", "e"],
+                                                                         ["a", "b", "c"]]),
+])
+def test_cycle_finder_finds(graph, expected):
+    assert cycles(graph) == expected
+
+
+def test_deferred_import_finder_finds():
+    source = ("from .modes import eigen\n\ndef f():\n    import numpy\n"
+              "    from ..nonlinear.simulation import simulate\n")
+    assert deferred_imports(source, "railstab.analysis.linear.critical", False) == [
+        "railstab.analysis.linear.critical:5 railstab.analysis.nonlinear.simulation"]
+
+
+def test_architecture_page_shows_the_layers():
+    text = DOC.read_text()
+    assert text.count(BEGIN) == 1 and text.count(END) == 1
+    shown = text.split(BEGIN, 1)[1].split(END, 1)[0].strip("\n") + "\n"
+    assert shown == _layers.markdown(), (
+        "docs/architecture.md differs from railstab._layers: run tools/architecture_doc.py")
+    for layer in _layers.LAYERS:  # the table names every package
+        assert all(f"`{n}`" in shown for n in layer.names)
 
 
 @pytest.mark.parametrize("root", ["src", "tests", "bench"])
@@ -224,12 +327,22 @@ def test_no_private_names_across_modules(root):
     ("from ...vehicle.load import load\n", "railstab.analysis.nonlinear.runs", None),
     ("from railstab.cli import run\n", "railstab.studies.sweep", "higher layer"),
     ("from ..validation.reference_rhs import stop_law\n", "railstab.analysis.compare",
-     "sibling"),
+     "higher layer"),
+    ("from ..track.curve import Curve\n", "railstab.geometry.build", "sibling"),
     ("def f():\n    from ..analysis.linear import eigen\n", "railstab.vehicle.model",
      "higher layer"),
     ("from .. import __version__\n", "railstab.report.build", None),
     ("from .. import load\n", "railstab.studies.keys", "root package"),
     ("import railstab\n", "railstab.cli.demo", "root package"),
+    # the parts of analysis
+    ("def f():\n    from ..nonlinear.response import en14363_limit\n",
+     "railstab.analysis.linear.modes", "higher part"),
+    ("from ..criterion import HuntingCriterion\n", "railstab.analysis.nonlinear.response",
+     None),
+    ("from .results import CriticalSpeedResult\n", "railstab.analysis.criterion", "sibling"),
+    ("from .quasilinear import quasilinear_critical_speed\n", "railstab.analysis.compare",
+     None),
+    ("from ... import analysis\n", "railstab.analysis.linear.modes", "analysis package"),
     # a result's plot() may import its figure from plots (lazily), nothing else may
     ("class R:\n    def plot(self):\n        from ...plots.linear import plot_eigen_sweep\n",
      "railstab.analysis.linear.critical", None),

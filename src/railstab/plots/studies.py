@@ -7,12 +7,15 @@ Speeds are drawn in km/h; parameters in their SI units (the key names them).
 
 from __future__ import annotations
 
+import re
 from typing import Any
 
 import numpy as np
 from matplotlib.figure import Figure
 
+from ..geometry.tables import COL_DELTA_R
 from ..units import KMH
+from ..vehicle.spec import VEHICLE
 from .figure import subplots
 
 #: how each status other than ``found`` is marked: (marker, colour, legend text)
@@ -26,10 +29,6 @@ FAILURE_MARKS = {
 
 def unit_of(key: str) -> str:
     """The SI unit of a parameter key, from the docs of the vehicle-file schema ("" if none)."""
-    import re
-
-    from ..vehicle.spec import VEHICLE
-
     spec, fld = VEHICLE, None
     for part in key.split("."):
         if part in spec:
@@ -276,8 +275,6 @@ def plot_chart_vs_radius(result, title: str = "") -> Figure:
 
 def plot_contact_geometry(table, conicity, title: str = "") -> Figure:
     """Δr(y) of a contact table and the equivalent conicity tanγe(ŷ) (a ``ConicityResult``)."""
-    from ..geometry.tables import COL_DELTA_R
-
     fig, axes = subplots(1, 2, figsize=(12, 4.3), dpi=130, layout="constrained")
     y = table.y * 1e3
     axes[0].plot(y, table.data[:, COL_DELTA_R] * 1e3, color="k", lw=1.3)

@@ -14,14 +14,20 @@ ellipse and Kalker coefficients where it has them.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Callable
 from functools import lru_cache
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from ..geometry import build_contact_table
+from ..geometry.external import read_external_table
+from ..geometry.profile_io import load_profile
 from ..geometry.tables import ContactTable
+from ..geometry.wear import interpolate_wear
 from .wheel_rail import WheelRailContact, make_contact
 
 
@@ -56,8 +62,6 @@ def wheel_profile(wheel: str, worn: str | None, wear: float):
         return wheel
     if not worn:
         raise ValueError(f"contact.wear: {wear!r} needs contact.wheel_worn (the worn profile)")
-    from ..geometry.profile_io import load_profile
-    from ..geometry.wear import interpolate_wear
 
     return interpolate_wear(load_profile(wheel, "wheel"), load_profile(worn, "wheel"), wear)
 
@@ -68,8 +72,6 @@ def _real_table(wheel: str, rail: str, gauge: float, inclination: float, flange_
                 load: float = DEFAULT_ELASTIC_WHEEL_LOAD, eps: float = 0.55,
                 young: float = 2.1e11, nu: float = 0.28, worn: str | None = None,
                 wear: float = 0.0) -> ContactTable:
-    from ..geometry import build_contact_table
-
     wheel = wheel_profile(wheel, worn, wear)
     elastic = ({"wheel_load": load, "penetration_ratio": eps, "young_modulus": young,
                 "poisson_ratio": nu} if model == "elastic" else {})
@@ -81,8 +83,6 @@ def _real_table(wheel: str, rail: str, gauge: float, inclination: float, flange_
 @lru_cache(maxsize=8)
 def _external_table(path: str, table_format: str, dy: float | None, mtime: float
                     ) -> ContactTable:
-    from ..geometry.external import read_external_table
-
     return read_external_table(path, table_format, dy=dy)
 
 
@@ -90,9 +90,6 @@ def external_table(params: dict[str, Any]) -> ContactTable:
     """The external contact table of ``profile: table`` (``table_file``, ``table_format``),
     memoised per process and file version; ``table_normal_load: false`` gives N = Q / cos γ
     instead of its normal loads, ``table_wheel_load`` sets the static load they belong to."""
-    import dataclasses
-    from pathlib import Path
-
     name = params.get("table_file")
     if not name:
         raise ValueError("contact.table_file: missing (profile: table needs the path of a "

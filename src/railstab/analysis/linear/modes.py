@@ -25,6 +25,7 @@ import numpy as np
 
 from ..._checks import positive
 from ...units import KMH
+from ...vehicle.load import as_model
 from ...vehicle.model import VehicleModel
 
 
@@ -223,8 +224,6 @@ class EigenAnalysis:
 def eigen(model: VehicleModel, speed: float) -> EigenAnalysis:
     """Eigen-analysis of the Taylor-linearised model at ``speed`` [m/s] (``model``: a
     VehicleModel, or what :func:`railstab.vehicle.load.as_model` takes)."""
-    from ...vehicle.load import as_model
-
     model = as_model(model)
     v = positive("speed", speed)
     lam, vec = np.linalg.eig(state_matrix(model, v))

@@ -15,7 +15,7 @@ in parallel on an executor:
 
 The limit-cycle amplitude of a point is the half peak-to-peak lateral displacement of the
 governing wheelset over the end of the run
-(:func:`railstab.analysis.nonlinear.response.classify_response`).
+(:func:`railstab.analysis.criterion.classify_response`).
 
 :func:`clearance_sweep` gives the linear and nonlinear critical speeds for a list of flange
 clearances of conical wheels (the seed paper's Table 1): each clearance is one bisection with
@@ -43,7 +43,7 @@ from ..._checks import finite, positive
 from ...numerics.executors import SerialExecutor, n_workers
 from ...vehicle.load import load
 from ...vehicle.model import VehicleModel
-from ..linear.critical import V_MAX_REFERENCE
+from ..linear.critical import V_MAX_REFERENCE, critical_speed
 from .runs import (
     PERTURBATION_MARGIN,
     TABLE_FRACTION,
@@ -265,8 +265,6 @@ def bifurcation(model: VehicleModel, speeds: np.ndarray, perturbation: Perturbat
 
 
 def _linear(model: VehicleModel) -> float | None:
-    from ..linear.critical import critical_speed
-
     return critical_speed(model, v_max=V_MAX_REFERENCE).critical_speed_ms
 
 

@@ -28,15 +28,15 @@ from ..linear.critical import V_MAX, V_MIN
 from ..linear.modes import KMH
 from ..status import Status
 from .balance import DEFAULT_HARMONICS, Balance
-from .critical import (
+from .iteration import DEFAULT_MAX_ITER, DEFAULT_TOL
+from .point import QuasilinearPoint, reference_index, solve_amplitude, taylor_start
+from .result import (
     QuasilinearCriticalSpeed,
     branch_status,
     no_fold_message,
     point_result,
     settings_of,
 )
-from .iteration import DEFAULT_MAX_ITER, DEFAULT_TOL
-from .point import QuasilinearPoint, reference_index, solve_amplitude, taylor_start
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -45,7 +45,7 @@ if TYPE_CHECKING:
 #: (:func:`~railstab.analysis.quasilinear.iteration.iterate`'s ``speed_tol``)
 SPEED_TOL = 1e-4
 #: the definition of the critical speed at the fold of a branch over given amplitudes (the
-#: automatic critical speed has its own: ``critical.FOLD_DEFINITION``)
+#: automatic critical speed has its own: ``result.FOLD_DEFINITION``)
 BRANCH_FOLD_DEFINITION = ("lowest speed on the quasilinear branch of limit cycles over the "
                           "amplitudes given (its fold, or the Hopf point where the branch is "
                           "supercritical): the quasilinear estimate of the nonlinear critical "

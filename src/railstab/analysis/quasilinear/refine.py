@@ -26,6 +26,7 @@ from ...numerics.roots import bisect_bracket
 from ...vehicle.elements.base import Cycle
 from ...vehicle.model import VehicleModel
 from ..criterion import HuntingCriterion
+from ..nonlinear.simulation import simulate
 from ..results import CriticalSpeedResult
 from ..status import Status
 from .branch import QuasilinearBranch
@@ -138,8 +139,6 @@ def refine_fold(model: VehicleModel, branch: QuasilinearBranch, *,
         ``critical_speed_ms`` None (status ``not_converged``) when the branch has no fold or the
         widened bracket does not hold the change from decaying to hunting.
     """
-    from ..nonlinear.simulation import simulate
-
     crit = criterion or HuntingCriterion()
     fold = branch.fold_speed_ms
     settings = {"relative_bracket": bracket, "relative_tolerance": tolerance,
