@@ -33,7 +33,7 @@ def unit_of(key: str) -> str:
     for part in key.split("."):
         if part in spec:
             fld = spec[part]
-            spec = fld.spec or {}
+            spec = fld.lookup_spec()
     if fld is None:
         return ""
     units = re.findall(r"\[([^\]\[]*?[A-Za-z/^ ][^\]\[]*?)\]", fld.doc)

@@ -138,7 +138,7 @@ def _item_fields(section: str, item: dict[str, Any]) -> list[tuple[str, float, s
         num("bending_stiffness", "stiffness")
     else:  # a nonlinear element: what its type declares
         for cls in section_types(section):
-            if cls.claims(item):
+            if item.get("kind") == cls.kind:
                 out += [tuple(f) for f in cls.parameter_fields(item)]
     return out
 

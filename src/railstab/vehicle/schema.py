@@ -13,6 +13,7 @@ from __future__ import annotations
 import copy
 import math
 import re
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -250,7 +251,11 @@ class Field:
 
     ``kind`` is one of ``"float"``, ``"int"``, ``"str"``, ``"bool"``, ``"vector3"``,
     ``"floats"``, ``"strs"``, ``"mapping"`` (then ``spec`` gives the nested fields) or
-    ``"list"`` (a list of mappings with the nested ``spec``).
+    ``"list"`` (a list of mappings with the nested ``spec``). A list of **variants** (the
+    element sections ``stops``, ``dampers``) has ``variants`` instead of ``spec``: each entry
+    selects its schema by its ``kind`` key and is validated against that schema alone; an entry
+    without ``kind`` takes the kind ``infer(entry)`` returns (``ValueError`` when it cannot
+    tell). ``unit`` is the SI unit of a number (documentation; "" for none).
     """
 
     kind: str
@@ -260,6 +265,20 @@ class Field:
     choices: tuple[str, ...] = ()
     spec: dict[str, Field] = field(default_factory=dict)
     doc: str = ""
+    unit: str = ""
+    variants: dict[str, dict[str, Field]] = field(default_factory=dict)
+    infer: Callable[[dict[str, Any]], str] | None = field(default=None, compare=False)
+
+    def lookup_spec(self) -> dict[str, Field]:
+        """The nested fields for looking up a key's documentation: ``spec``, or for a list of
+        variants the fields of every variant (the first to name a key wins)."""
+        if not self.variants:
+            return self.spec
+        out: dict[str, Field] = {}
+        for spec in self.variants.values():
+            for key, fld in spec.items():
+                out.setdefault(key, fld)
+        return out
 
 
 def _fail(path: str, message: str) -> ValueError:
@@ -383,7 +402,8 @@ def _validate_value(value: Any, fld: Field, path: str) -> Any:
             label = _as_text(item.get("name", i)) if isinstance(item, dict) else i
             if not isinstance(label, (str, int)) or len(str(label)) > 40:
                 label = excerpt(label, 40)
-            checked = validate(item, fld.spec, f"{path}.{label}")
+            spec = _variant_spec(item, fld, path, i, label) if fld.variants else fld.spec
+            checked = validate(item, spec, f"{path}.{label}")
             if "name" in checked:
                 if checked["name"] in names:
                     raise _fail(f"{path}.{checked['name']}", "duplicated name")
@@ -391,6 +411,33 @@ def _validate_value(value: Any, fld: Field, path: str) -> Any:
             items.append(checked)
         return items
     raise AssertionError(f"unknown schema kind {kind}")
+
+
+def _variant_spec(item: Any, fld: Field, path: str, index: int, label: Any
+                  ) -> dict[str, Field]:
+    """The schema of entry ``index`` of a list of variants (``Field.variants``): the one its
+    ``kind`` selects; an unknown key names the section, the entry, the key and the keys that
+    kind allows."""
+    where = f"{path}.{label}"
+    if not isinstance(item, dict):
+        raise _fail(where, f"must be a mapping, got {type(item).__name__}")
+    kinds = ", ".join(fld.variants)
+    if "kind" in item and item["kind"] is not None:
+        kind = _as_text(item["kind"])
+        if not isinstance(kind, str) or kind not in fld.variants:
+            raise _fail(f"{where}.kind", f"must be one of {kinds}; got {excerpt(kind)}")
+    elif fld.infer is not None:
+        kind = fld.infer(item)
+    else:
+        raise _fail(f"{where}.kind", f"missing: give the element kind ({kinds})")
+    spec = fld.variants[kind]
+    for key in item:
+        if key not in spec:
+            shown = key if isinstance(key, str) and len(key) <= 40 else excerpt(key, 40)
+            raise _fail(f"{where}.{shown}",
+                        f"unknown key for kind {kind} (entry {index} of {path}; allowed for "
+                        f"{kind}: {', '.join(spec)})")
+    return spec
 
 
 def _join(path: str, key: str) -> str:

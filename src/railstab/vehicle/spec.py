@@ -1,7 +1,8 @@
 """The vehicle-file schema (see ``docs/vehicle.md`` for the documented version).
 
 The sections of the nonlinear elements (``stops``, ``dampers``) come from the element types
-themselves (:func:`railstab.vehicle.elements.section_spec`).
+themselves (:func:`railstab.vehicle.elements.section_field`): each entry is validated against
+the fields of the type its ``kind`` names.
 
 Positions are in vehicle axes at rest: x forward from the vehicle centre, y to the left, z up
 from the top of rail [m]. Every value is SI.
@@ -9,7 +10,7 @@ from the top of rail [m]. Every value is SI.
 
 from __future__ import annotations
 
-from .elements import section_names, section_spec
+from .elements import section_field, section_names
 from .schema import Field
 
 DOF_NAMES = ("y", "phi", "psi")
@@ -170,6 +171,5 @@ VEHICLE = {
     "rotational_springs": Field("list", default=[], spec=ROTATIONAL),
     "couplings": Field("list", default=[], spec=COUPLING),
     # the sections of the nonlinear elements (stops, dampers, ...), from their registry
-    **{section: Field("list", default=[], spec=section_spec(section))
-       for section in section_names()},
+    **{section: section_field(section) for section in section_names()},
 }

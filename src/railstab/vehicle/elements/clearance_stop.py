@@ -80,9 +80,13 @@ class ClearanceStop(DisplacementLaw, NonlinearElement):
     fields = {
         **point_fields("y"),
         "clearance": CLEARANCE_FIELD,
-        "stiffness": Field("float", check="non_negative",
+        "stiffness": Field("float", required=True, check="positive", unit="N/m",
                            doc="linear stiffness beyond the clearance [N/m] (dead-zone spring)"),
     }
+    section_default = True
+    example = {"name": "lateral_spring", "kind": "clearance_stop", "between": ["frame", "ground"],
+               "at": [0.0, 0.0, 0.45], "clearance": 0.0, "stiffness": 2.0e5}
+    example_scales = ((0.01,), (0.1,), ())
     Params = ClearanceParams
     kernel = clearance_kernel
 
@@ -91,10 +95,6 @@ class ClearanceStop(DisplacementLaw, NonlinearElement):
     track_wheelset: int | None
     clearance: float
     stiffness: float
-
-    @classmethod
-    def claims(cls, item: dict[str, Any]) -> bool:
-        return item.get("displacement") is None and item.get("force") is None
 
     @classmethod
     def make(cls, name: str, coordinates: np.ndarray, clearance: float,

@@ -204,6 +204,9 @@ class WheelsetContact(NonlinearElement):
     order = 0
     Params = ContactParams
     kernel = contact_kernel
+    example_scales = ((8e-3, 3e-3), (0.05, 0.05), ())
+    # the energy-balance equivalent of the creep forces, not the first harmonic of its forces
+    harmonic_of_exact_law = False
 
     name: str
     coordinates: np.ndarray
@@ -217,10 +220,6 @@ class WheelsetContact(NonlinearElement):
     def n_states(self) -> int:  # type: ignore[override]
         """One state, the spin perturbation β [-], with a dynamic spin; none otherwise."""
         return 1 if self.surface.wheelset_spin == "dynamic" else 0
-
-    @classmethod
-    def claims(cls, item: dict[str, Any]) -> bool:
-        return False
 
     @classmethod
     def build(cls, context: BuildContext) -> list[NonlinearElement]:

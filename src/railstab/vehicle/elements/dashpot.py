@@ -79,11 +79,14 @@ class Dashpot(RateLaw, NonlinearElement):
     label = "hydraulic dashpot with blow-off"
     order = 32
     section = "dampers"
-    kind_field = True
     fields = {
         **point_fields("x"),
         **BILINEAR_FIELDS,
     }
+    example = {"name": "lateral_dashpot", "kind": "dashpot", "between": ["frame", "ground"],
+               "at": [0.0, 1.0, 0.45], "direction": "y", "damping": 2.0e4,
+               "blowoff_force": 600.0, "damping_after": 2.0e3}
+    example_scales = ((0.01,), (0.1,), ())
     Params = DashpotParams
     kernel = dashpot_kernel
 
@@ -99,10 +102,6 @@ class Dashpot(RateLaw, NonlinearElement):
         out: list[NonlinearElement] = []
         for item in section_items(context.params, cls):
             where = f"dampers.{item['name']}"
-            if item["series_stiffness"] is not None or item["velocity"] or item["force"]:
-                raise ValueError(f"{where}: kind dashpot takes damping, blowoff_force and "
-                                 f"damping_after only (a series stiffness or a table: kind "
-                                 f"maxwell)")
             c1, blow, c2 = item["damping"], item["blowoff_force"], item["damping_after"]
             if c1 is None:
                 raise ValueError(f"{where}.damping: must be > 0, got None")

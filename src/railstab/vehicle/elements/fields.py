@@ -15,9 +15,10 @@ def point_fields(direction: str) -> dict[str, Field]:
     """Schema of an element at one attachment point between two bodies, along one axis
     (``direction`` its default axis): name, between, at, direction, mirror."""
     return {
-        "name": Field("str", required=True),
+        "name": Field("str", required=True, doc="unique name in its section"),
         "between": Field("strs", required=True, doc="[body_a, body_b]; 'ground' is the track"),
-        "at": Field("vector3", required=True, doc="attachment point [x, y, z] at rest [m]"),
+        "at": Field("vector3", required=True, unit="m",
+                    doc="attachment point [x, y, z] at rest [m]"),
         "direction": Field("str", default=direction, choices=("x", "y", "z"),
                            doc="axis of the relative motion u"),
         "mirror": Field("bool", default=False, doc="add the mirror image at -y"),

@@ -60,13 +60,21 @@ class FrictionDamper(RateLaw, NonlinearElement):
     label = "friction damper (Coulomb)"
     order = 31
     section = "dampers"
-    kind_field = True
     fields = {
         **point_fields("x"),
-        "friction_force": Field("float", check="positive", doc="F_f [N] (friction)"),
-        "regularisation_velocity": Field("float", default=1.0e-3, check="positive",
-                                         doc="v_r of tanh(v/v_r) [m/s] (friction)"),
+        "friction_force": Field("float", required=True, check="positive", unit="N",
+                                doc="friction force F_f [N]"),
+        "regularisation_velocity": Field("float", default=1.0e-3, check="positive", unit="m/s",
+                                         doc="v_r of tanh(v/v_r) [m/s]"),
     }
+    example = {"name": "friction_ws1", "kind": "friction", "between": ["frame", "ws1"],
+               "at": [1.25, 1.0, 0.45], "direction": "y", "friction_force": 500.0,
+               "regularisation_velocity": 1e-3}
+    example_scales = ((0.005,), (3e-3,), ())
+    # its first harmonic is ideal Coulomb's 4 F_f/(π A ω) (Den Hartog 1931), which grows
+    # without bound as A -> 0, not the regularised law's Taylor slope
+    harmonic_of_exact_law = False
+    harmonic_tends_to_taylor = False
     Params = FrictionParams
     kernel = friction_kernel
     exact_label = "regularised tanh law"

@@ -141,15 +141,22 @@ class MaxwellDamper(NonlinearElement):
     label = "hydraulic damper with series stiffness"
     order = 30
     section = "dampers"
-    kind_field = True
     fields = {
         **point_fields("x"),
-        "series_stiffness": Field("float", check="positive", doc="k_s [N/m] (maxwell)"),
+        "series_stiffness": Field("float", required=True, check="positive", unit="N/m",
+                                  doc="series stiffness k_s [N/m]"),
         **BILINEAR_FIELDS,
-        "velocity": Field("floats", check="non_negative",
+        "velocity": Field("floats", check="non_negative", unit="m/s",
                           doc="force-velocity table: velocities [m/s] from 0 (replaces c1, c2)"),
-        "force": Field("floats", check="non_negative", doc="force-velocity table: forces [N]"),
+        "force": Field("floats", check="non_negative", unit="N",
+                       doc="force-velocity table: forces [N] from 0, increasing"),
     }
+    section_default = True
+    example = {"name": "yaw_damper", "kind": "maxwell", "between": ["frame", "ground"],
+               "at": [0.0, 1.2, 0.5], "direction": "x", "series_stiffness": 5.0e6,
+               "damping": 100.0e3, "blowoff_force": 3.0e3, "damping_after": 5.0e3}
+    # z: a few times the series spring's stretch at the blow-off force
+    example_scales = ((0.01,), (0.1,), (3 * 3.0e3 / 5.0e6,))
     n_states = 1
     Params = MaxwellParams
     kernel = maxwell_kernel

@@ -99,9 +99,26 @@ class NonlinearElement(ABC):
     section : str or None
         The vehicle-file list it is built from (``stops``, ``dampers``, ...), or None.
     fields : dict of Field
-        The schema of an entry of its section.
-    kind_field : bool
-        Whether the section selects the type by its ``kind`` key.
+        The schema of an entry of its section (the ``kind`` key is added by the registry);
+        an entry of this kind is validated against these fields alone.
+    section_default : bool
+        Whether an entry of its section without ``kind`` is of this type (one per section).
+    implied_by : tuple of str
+        Keys that make an entry without ``kind`` this type (vehicle files from before kinds).
+    example : dict or None
+        An entry of its section for the protocol tests and the docs, on the built-in
+        ``bogie6`` (bodies ``frame``, ``ws1``, ``ws2``; ``ground`` the track); None for a type
+        not built from a section.
+    example_scales : tuple
+        Typical magnitudes ``(u, u', z)`` (tuples of m, s and s numbers) of the example
+        element, for the protocol tests' random samples [SI].
+    harmonic_of_exact_law : bool
+        Whether the first-harmonic face is the first harmonic of the ``forces`` face (False:
+        of an idealised law, as Coulomb friction's against its regularised ``forces``, or an
+        energy-balance equivalent, as the contact's).
+    harmonic_tends_to_taylor : bool
+        Whether the first-harmonic face tends to the Taylor face as the amplitude -> 0
+        (Gelb & Vander Velde 1968; False for Coulomb friction).
     n_states : int
         Internal states per element.
     Params : type
@@ -119,7 +136,12 @@ class NonlinearElement(ABC):
     order: ClassVar[int]
     section: ClassVar[str | None] = None
     fields: ClassVar[dict[str, Field]] = {}
-    kind_field: ClassVar[bool] = False
+    section_default: ClassVar[bool] = False
+    implied_by: ClassVar[tuple[str, ...]] = ()
+    example: ClassVar[dict[str, Any] | None] = None
+    example_scales: ClassVar[tuple[tuple[float, ...], tuple[float, ...], tuple[float, ...]]]
+    harmonic_of_exact_law: ClassVar[bool] = True
+    harmonic_tends_to_taylor: ClassVar[bool] = True
     n_states: ClassVar[int] = 0
     Params: ClassVar[type]
     kernel: ClassVar[Any]
@@ -130,11 +152,6 @@ class NonlinearElement(ABC):
     track_wheelset: int | None
 
     # -------------------------------------------------------------- building
-    @classmethod
-    def claims(cls, item: dict[str, Any]) -> bool:
-        """Whether this type builds the entry ``item`` of its section (default: by ``kind``)."""
-        return item.get("kind") == cls.kind
-
     @classmethod
     @abstractmethod
     def build(cls, context: BuildContext) -> list[NonlinearElement]:

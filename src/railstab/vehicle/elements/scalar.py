@@ -39,13 +39,16 @@ from .base import (
 )
 
 #: the free play of a stop (both stop types)
-CLEARANCE_FIELD = Field("float", required=True, check="non_negative", doc="free play [m]")
+CLEARANCE_FIELD = Field("float", required=True, check="non_negative", unit="m",
+                        doc="free play [m]")
 
 #: the bilinear damper law with blow-off (the dashpot and the Maxwell damper)
 BILINEAR_FIELDS = {
-    "damping": Field("float", check="positive", doc="c1 below the blow-off [N s/m]"),
-    "blowoff_force": Field("float", check="positive", doc="blow-off force [N]"),
-    "damping_after": Field("float", check="positive", doc="c2 beyond the blow-off [N s/m]"),
+    "damping": Field("float", check="positive", unit="N s/m", doc="c1 below the blow-off [N s/m]"),
+    "blowoff_force": Field("float", check="positive", unit="N",
+                           doc="blow-off force F_b [N] (none: no blow-off)"),
+    "damping_after": Field("float", check="positive", unit="N s/m",
+                           doc="c2 beyond the blow-off [N s/m] (required with a blow-off)"),
 }
 
 

@@ -36,6 +36,7 @@ from .base import (
     ParameterField,
     TaylorFace,
     point_coordinates,
+    point_fields,
 )
 from .scalar import CLEARANCE_FIELD, DisplacementLaw, check_clearance, clearance_parameters
 
@@ -85,12 +86,19 @@ class TableStop(DisplacementLaw, NonlinearElement):
     order = 11
     section = "stops"
     fields = {
+        **point_fields("y"),
         "clearance": CLEARANCE_FIELD,
-        "displacement": Field("floats", check="non_negative",
-                              doc="table: relative displacement [m] (>= clearance, increasing)"),
-        "force": Field("floats", check="non_negative",
-                       doc="table: force [N] at each displacement"),
+        "displacement": Field("floats", required=True, check="non_negative", unit="m",
+                              doc="table: relative displacement [m] (from the clearance, "
+                                  "increasing)"),
+        "force": Field("floats", required=True, check="non_negative", unit="N",
+                       doc="table: force [N] at each displacement (from 0)"),
     }
+    implied_by = ("displacement", "force")
+    example = {"name": "piecewise_spring", "kind": "table_stop", "between": ["frame", "ground"],
+               "at": [0.3, 0.0, 0.45], "clearance": 0.0, "displacement": [0.0, 0.01, 0.02],
+               "force": [0.0, 1.0e3, 4.0e3]}
+    example_scales = ((0.03,), (0.1,), ())
     Params = TableParams
     kernel = table_kernel
 
@@ -103,10 +111,6 @@ class TableStop(DisplacementLaw, NonlinearElement):
     @property
     def clearance(self) -> float:
         return float(self.table_u[0])
-
-    @classmethod
-    def claims(cls, item: dict[str, Any]) -> bool:
-        return item.get("displacement") is not None or item.get("force") is not None
 
     @classmethod
     def make(cls, name: str, coordinates: np.ndarray, clearance: float,
