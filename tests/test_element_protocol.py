@@ -1,10 +1,11 @@
 """The element protocol: every registered element type's faces held against each other.
 
 One example vehicle carries an element of every registered type: bogie6 (conical wheels with
-a flange: the contact, the dead-zone flange) with a zero-clearance dead-zone spring, a force
-table from (0, 0), a hydraulic yaw damper with blow-off and series stiffness, a friction
-element and a lateral dashpot with blow-off (``tests/test_element_protocol.py`` must be given an
-element of any new type: :func:`test_the_example_has_every_registered_type`). Per element:
+a flange: the contact, the dead-zone flange) with the ``example`` entry that every type built
+from a section declares (a zero-clearance dead-zone spring, a force table from (0, 0), a
+hydraulic yaw damper with blow-off and series stiffness, a friction element, a lateral dashpot
+with blow-off, and whatever type is registered next: this file needs no edit for it). Per
+element, with the type's ``example_scales`` for random samples:
 
 - Taylor face = the central-difference Jacobian of the exact ``forces`` face at the
   equilibrium (O(h²): 1e-6 relative; on the conical wheels of the example the contact
@@ -13,6 +14,7 @@ element of any new type: :func:`test_the_example_has_every_registered_type`). Pe
   small-amplitude limit, Gelb & Vander Velde 1968, ch. 1-2) — except Coulomb friction, whose
   first harmonic 4 F_f/(π A ω) (Den Hartog 1931) grows without bound while its Taylor face is
   the regularised (stuck) slope: held to its closed form instead;
+- first-harmonic face = the first harmonic of the exact force, where the type says so;
 - compiled kernel = NumPy ``forces`` to round-off (1e-12 of the largest force): two
   implementations of one law;
 - the compiled right-hand side = the NumPy reference right-hand side (1e-12).
@@ -25,48 +27,31 @@ import pytest
 
 import railstab
 from railstab.validation.reference_rhs import reference_rhs
-from railstab.vehicle.builtin import YAW_DAMPER
-from railstab.vehicle.elements import element_types
+from railstab.vehicle.elements import element_type, element_types
 from railstab.vehicle.elements.base import HIGHEST_HARMONIC, Cycle, group_type, stack_packs
 from railstab.vehicle.load import read_parameters
 from railstab.vehicle.rhs import rhs_parameters, vehicle_rhs
 from railstab.vehicle.spec import VEHICLE
 
 SPEED = 40.0
-#: typical sizes of (u, u', z) per element for random samples [m, m/s, m]
-SCALES = {
-    "ws1": ((8e-3, 3e-3), (0.05, 0.05), ()),
-    "flange_ws1": ((0.012,), (0.1,), ()),
-    "lateral_spring": ((0.01,), (0.1,), ()),
-    "piecewise_spring": ((0.03,), (0.1,), ()),
-    "yaw_damper": ((0.01,), (0.1,), (3 * YAW_DAMPER["blowoff_force"]
-                                     / YAW_DAMPER["series_stiffness"],)),
-    "friction_ws1": ((0.005,), (3e-3,), ()),
-    "lateral_dashpot": ((0.01,), (0.1,), ()),
-}
+#: elements of the host vehicle itself (not from an ``example`` entry) and their types: a
+#: wheelset's contact and the flange of conical wheels (a dead zone with a clearance)
+HOST_ELEMENTS = {"ws1": "contact", "flange_ws1": "clearance_stop"}
 
 
 def example_parameters() -> dict:
     raw = read_parameters("bogie6")
-    raw["stops"] = [
-        {"name": "lateral_spring", "between": ["frame", "ground"], "at": [0.0, 0.0, 0.45],
-         "clearance": 0.0, "stiffness": 2.0e5},
-        {"name": "piecewise_spring", "between": ["frame", "ground"], "at": [0.3, 0.0, 0.45],
-         "clearance": 0.0, "displacement": [0.0, 0.01, 0.02], "force": [0.0, 1.0e3, 4.0e3]},
-    ]
-    raw["dampers"] = [
-        {"name": "yaw_damper", "kind": "maxwell", "between": ["frame", "ground"],
-         "at": [0.0, 1.2, 0.5], "direction": "x",
-         **{k: YAW_DAMPER[k] for k in ("series_stiffness", "damping", "blowoff_force",
-                                       "damping_after")}},
-        {"name": "friction_ws1", "kind": "friction", "between": ["frame", "ws1"],
-         "at": [1.25, 1.0, 0.45], "direction": "y", "friction_force": 500.0,
-         "regularisation_velocity": 1e-3},
-        {"name": "lateral_dashpot", "kind": "dashpot", "between": ["frame", "ground"],
-         "at": [0.0, 1.0, 0.45], "direction": "y", "damping": 2.0e4, "blowoff_force": 600.0,
-         "damping_after": 2.0e3},
-    ]
+    for section in ("stops", "dampers"):
+        raw[section] = []
+    for cls in element_types():
+        if cls.example is not None:
+            raw.setdefault(cls.section, []).append(dict(cls.example))
     return raw
+
+
+#: element name -> its type, for every element the tests below take
+CASES = {**HOST_ELEMENTS, **{cls.example["name"]: cls.kind for cls in element_types()
+                            if cls.example is not None}}
 
 
 @pytest.fixture(scope="module")
@@ -77,21 +62,24 @@ def model():
 def test_the_example_has_every_registered_type(model):
     kinds = {el.kind for el in model.elements}
     assert kinds == {cls.kind for cls in element_types()}
-    assert {el.name for el in model.elements} >= set(SCALES)
+    assert {el.name for el in model.elements} >= set(CASES)
+    for name, kind in CASES.items():
+        assert model.element(name).kind == kind
     for cls in element_types():
         if cls.section is not None:
             assert cls.section in VEHICLE  # its section is in the vehicle-file schema
+            assert cls.example["kind"] == cls.kind
 
 
 def _samples(el, rng, count=40):
-    su, sv, sz = (np.asarray(s, dtype=float) for s in SCALES[el.name])
+    su, sv, sz = (np.asarray(s, dtype=float) for s in el.example_scales)
     u = rng.uniform(-1.0, 1.0, (count, el.m)) * su
     ud = rng.uniform(-1.0, 1.0, (count, el.m)) * sv
     z = rng.uniform(-1.0, 1.0, (count, el.n_states)) * sz + (u if el.n_states else 0.0)
     return u, ud, np.asarray(z).reshape(count, el.n_states)
 
 
-@pytest.mark.parametrize("name", list(SCALES))
+@pytest.mark.parametrize("name", list(CASES))
 def test_compiled_kernel_equals_numpy_forces(model, name):
     el = model.element(name)
     u, ud, z = _samples(el, np.random.default_rng(5))
@@ -114,7 +102,7 @@ def _steps(el):
     return np.full(el.m, 1e-7), 1e-7, 1e-7
 
 
-@pytest.mark.parametrize("name", list(SCALES))
+@pytest.mark.parametrize("name", list(CASES))
 def test_taylor_is_the_jacobian_of_the_forces(model, name):
     el = model.element(name)
     m, s = el.m, el.n_states
@@ -149,7 +137,8 @@ def test_taylor_is_the_jacobian_of_the_forces(model, name):
         np.testing.assert_allclose(got, want, rtol=0, atol=1e-6 * scale)
 
 
-@pytest.mark.parametrize("name", [n for n in SCALES if n != "friction_ws1"])
+@pytest.mark.parametrize("name", [n for n, k in CASES.items()
+                                  if element_type(k).harmonic_tends_to_taylor])
 def test_first_harmonic_tends_to_taylor(model, name):
     el = model.element(name)
     omega = 2 * math.pi * 4.0
@@ -178,14 +167,14 @@ def test_friction_first_harmonic_is_den_hartogs(model):
     assert zero.equivalent_damping[0, 0] == el.taylor().damping[0, 0]
 
 
-@pytest.mark.parametrize("name", ["flange_ws1", "piecewise_spring", "yaw_damper",
-                                  "lateral_dashpot"])
+@pytest.mark.parametrize("name", [n for n, k in CASES.items()
+                                  if element_type(k).harmonic_of_exact_law])
 def test_first_harmonic_is_that_of_the_exact_force(model, name):
     # for these the equivalent stiffness is the first harmonic of the exact force over the
     # cycle (closed form, quadrature or the periodic solution): the force's own harmonics,
     # sampled at 1024 points (midpoint rule; O(1/P²) across the laws' kinks), agree with N û
     el = model.element(name)
-    amp = 2.5 * float(SCALES[name][0][0]) if name != "yaw_damper" else 4e-3
+    amp = 2.5 * float(el.example_scales[0][0])
     omega = 2 * math.pi * 3.0
     u_hat = np.array([amp * np.exp(0.7j)])
     face = el.first_harmonic(Cycle.harmonic(u_hat, omega, SPEED, points=1024))
@@ -236,12 +225,45 @@ def test_packs_have_named_fields(model):
         assert list(group.scalars.dtype.names) == numbers
 
 
-def test_unclaimed_and_bad_entries_are_named(model):
+def _index(raw, section, name):
+    return next(i for i, item in enumerate(raw[section]) if item["name"] == name)
+
+
+def test_an_entry_is_checked_against_its_own_kind_only():
+    # a key of another type of the section is unknown for this kind: the message names the
+    # section, the entry (name and index), the key and the keys this kind allows
     raw = example_parameters()
-    raw["dampers"][2]["series_stiffness"] = 1e6
-    with pytest.raises(ValueError, match="dampers.lateral_dashpot"):
+    i = _index(raw, "dampers", "lateral_dashpot")
+    raw["dampers"][i]["series_stiffness"] = 1e6
+    allowed = ", ".join(["name", "kind", *element_type("dashpot").fields.keys() - {"name"}])
+    with pytest.raises(ValueError) as info:
         railstab.load(raw)
+    message = str(info.value)
+    assert message.startswith("dampers.lateral_dashpot.series_stiffness: unknown key for kind "
+                              "dashpot")
+    assert f"entry {i} of dampers" in message
+    assert set(message.split("allowed for dashpot: ")[1].rstrip(")").split(", ")) == \
+        set(allowed.split(", "))
     raw = example_parameters()
     raw["dampers"][0]["kind"] = "nope"
-    with pytest.raises(ValueError, match="dampers.yaw_damper.kind: must be one of maxwell"):
+    with pytest.raises(ValueError, match=r"dampers\.\w+\.kind: must be one of .*maxwell"):
+        railstab.load(raw)
+
+
+def test_entries_without_kind_are_read_as_before_kinds():
+    # vehicle files from before kinds: a stop with a force table is a table stop, any other
+    # stop a dead zone; a damper without kind the Maxwell damper (docs/vehicle.md)
+    raw = example_parameters()
+    for section in ("stops", "dampers"):
+        for item in raw[section]:
+            if item["kind"] in ("clearance_stop", "table_stop", "maxwell"):
+                del item["kind"]
+    model = railstab.load(raw)
+    for cls in element_types():
+        if cls.example is not None:
+            assert model.element(cls.example["name"]).kind == cls.kind
+    # a kind-less dashpot entry is a Maxwell damper, which needs a series stiffness
+    raw = example_parameters()
+    del raw["dampers"][_index(raw, "dampers", "lateral_dashpot")]["kind"]
+    with pytest.raises(ValueError, match=r"dampers\.lateral_dashpot\.series_stiffness: missing"):
         railstab.load(raw)
