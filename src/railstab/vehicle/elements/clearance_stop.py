@@ -146,6 +146,9 @@ class ClearanceStop(DisplacementLaw, NonlinearElement):
     def engagement(self) -> float:
         return float(self.clearance)
 
+    def kinks(self) -> tuple[float, ...]:
+        return (self.clearance, -self.clearance)
+
     def describing_function(self, amplitude: float) -> float:
         """k_eq [N/m] for u = A sin θ (:func:`dead_zone_describing_function`)."""
         return dead_zone_describing_function(self.stiffness, self.clearance, amplitude)

@@ -143,6 +143,10 @@ class Dashpot(RateLaw, NonlinearElement):
         shape = saturation_shape(vb / velocity_amplitude)
         return self.damping_after + (self.damping - self.damping_after) * shape
 
+    def kinks(self) -> tuple[float, ...]:
+        vb = self.blowoff_velocity
+        return (vb, -vb) if math.isfinite(vb) else ()
+
     def harmonic_report(self, velocity_amplitude: float) -> dict[str, Any]:
         """Peak force [N] and whether the blow-off acts, at the velocity amplitude [m/s]."""
         if not math.isfinite(self.blowoff_force):

@@ -8,8 +8,10 @@ class's bases:
 - :class:`RateLaw` (the dampers without internal states): ``f = law(u')``; its first harmonic is
   the equivalent damping ``c_eq(A ω)`` for ``u' = A ω cos θ``, an imaginary stiffness ``i ω c_eq``.
 
-The element supplies ``law`` and ``describing_function(amplitude)`` or
-``equivalent_damping(velocity_amplitude)``; at zero amplitude both fall back on the Taylor face.
+The element supplies ``law``; ``describing_function(amplitude)`` and
+``equivalent_damping(velocity_amplitude)`` default to the numeric describing function of
+``law`` (:func:`.describing.describing_function`, split at the law's ``kinks()``), which a type
+may replace by a closed form; at zero amplitude both fall back on the Taylor face.
 The fields and sensitivity parameters that two element types share (a stop's clearance, the
 bilinear damper law with blow-off) are declared here once.
 
@@ -37,6 +39,7 @@ from .base import (
     samples,
     stateless,
 )
+from .describing import describing_function
 
 #: the free play of a stop (both stop types)
 CLEARANCE_FIELD = Field("float", required=True, check="non_negative", unit="m",
@@ -91,6 +94,15 @@ class DisplacementLaw:
         """|u| [m] up to which the law carries no force (its free play; default 0)."""
         return 0.0
 
+    def kinks(self) -> tuple[float, ...]:
+        """Displacements u [m] where ``law`` has a kink (default none)."""
+        return ()
+
+    def describing_function(self, amplitude: float) -> float:
+        """k_eq [N/m] for u = A sin θ: the numeric describing function of ``law`` (Gelb &
+        Vander Velde 1968), split at its ``kinks``."""
+        return describing_function(self.law, amplitude, self.kinks())
+
     def first_harmonic(self, cycle: Cycle) -> HarmonicFace:
         """Never engaged over the cycle: the Taylor face and no force; on a sinusoid the
         classical describing function of the law (``describing_function``); on a waveform with
@@ -122,6 +134,18 @@ class RateLaw:
         """Element-specific entries of the first-harmonic report (default none)."""
         del velocity_amplitude
         return {}
+
+    def kinks(self) -> tuple[float, ...]:
+        """Rates u' [m/s] where ``law`` has a kink (default none)."""
+        return ()
+
+    def equivalent_damping(self, velocity_amplitude: float) -> float:
+        """c_eq [N s/m] for u' = V cos θ, V = A ω [m/s]: the numeric describing function of
+        ``law`` (Gelb & Vander Velde 1968), split at its ``kinks``; the Taylor damping at
+        V = 0."""
+        if velocity_amplitude <= 0.0:
+            return float(self.taylor().damping[0, 0])
+        return describing_function(self.law, velocity_amplitude, self.kinks())
 
     def forces(self, u, u_dot, z, speed):
         v = samples(u_dot, 1)

@@ -8,8 +8,9 @@ free, 0.6 kN at 30 mm, 6.87 kN at 45 mm, 230 kN at 65 mm). With clearance 0 and 
 ``displacement`` and ``force`` lists.
 
 Faces: ``taylor`` — the first slope of a table from (0, 0), else 0; ``first_harmonic`` — the
-describing function ``k_eq = (1/(π A)) ∫ f(A sin θ) sin θ dθ`` at A = |û| by Gauss-Legendre
-quadrature over a quarter period, split at the table's breakpoints (Gelb & Vander Velde 1968).
+describing function ``k_eq = (1/(π A)) ∫ f(A sin θ) sin θ dθ`` at A = |û|, the numeric default
+of every displacement law (:mod:`.describing`: Gauss-Legendre quadrature split at the table's
+points; Gelb & Vander Velde 1968).
 
 References
 ----------
@@ -21,7 +22,6 @@ system design*, McGraw-Hill, ch. 2.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from typing import Any, NamedTuple
 
@@ -70,9 +70,6 @@ def table_kernel(p, u, u_dot, z, speed, f, z_dot):
             slope = (tf[n - 1] - tf[n - 2]) / (tu[n - 1] - tu[n - 2])
             value = tf[n - 1] + slope * (ax - tu[n - 1])
         f[i, 0] = s * value
-
-
-_GAUSS_16 = np.polynomial.legendre.leggauss(16)
 
 
 @register
@@ -162,20 +159,10 @@ class TableStop(DisplacementLaw, NonlinearElement):
             return TaylorFace.of((self.table_f[1] - self.table_f[0]) / self.table_u[1])
         return TaylorFace.of(0.0)
 
-    def describing_function(self, amplitude: float) -> float:
-        """k_eq [N/m] for u = A sin θ: ``(4/(π A)) ∫_0^{π/2} f(A sin θ) sin θ dθ`` (f odd,
-        quarter-wave symmetric) by 16-point Gauss-Legendre rules between the breakpoints."""
-        breaks = [0.0] + [math.asin(u / amplitude) for u in self.table_u if u < amplitude]
-        breaks.append(math.pi / 2)
-        nodes, weights = _GAUSS_16
-        total = 0.0
-        for lo, hi in zip(breaks[:-1], breaks[1:], strict=True):
-            if hi <= lo:
-                continue
-            theta = 0.5 * (hi - lo) * nodes + 0.5 * (hi + lo)
-            f = self.law(amplitude * np.sin(theta))
-            total += 0.5 * (hi - lo) * float(np.sum(weights * f * np.sin(theta)))
-        return 4.0 * total / (math.pi * amplitude)
+    def kinks(self) -> tuple[float, ...]:
+        """The table's points ±u [m]: the numeric describing function (the default of
+        :class:`~.scalar.DisplacementLaw`) integrates between them."""
+        return (*self.table_u, *(-self.table_u))
 
     def pack(self) -> TableParams:
         return TableParams(self.table_u, self.table_f, int(self.table_u.size))
