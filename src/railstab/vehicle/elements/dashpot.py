@@ -28,6 +28,7 @@ blow-off).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 from typing import Any, NamedTuple
@@ -82,6 +83,7 @@ class Dashpot(RateLaw, NonlinearElement):
     fields = {
         **point_fields("x"),
         **BILINEAR_FIELDS,
+        "damping": dataclasses.replace(BILINEAR_FIELDS["damping"], required=True),
     }
     example = {"name": "lateral_dashpot", "kind": "dashpot", "between": ["frame", "ground"],
                "at": [0.0, 1.0, 0.45], "direction": "y", "damping": 2.0e4,
@@ -103,8 +105,6 @@ class Dashpot(RateLaw, NonlinearElement):
         for item in section_items(context.params, cls):
             where = f"dampers.{item['name']}"
             c1, blow, c2 = item["damping"], item["blowoff_force"], item["damping_after"]
-            if c1 is None:
-                raise ValueError(f"{where}.damping: must be > 0, got None")
             if blow is not None and c2 is None:
                 raise ValueError(f"{where}.damping_after: must be > 0 with a blow-off, got None")
             for name, t in point_coordinates(item, context.frames, context.n_dof):
