@@ -19,7 +19,8 @@ wavelength λ with Klingel's λ = 2π sqrt(e r0 / (2 tanγe)) gives
 in which e r0 cancels. (EN 15302 writes the same with S(y) = -∫Δr dy in its own sign
 convention.) For a cone Δr = 2λy it returns λ at every amplitude.
 
-``"harmonic"`` — the first harmonic of Δr over y = ȳ + ŷ sin θ (harmonic linearisation):
+``"harmonic"`` — the first harmonic of Δr over y = ȳ + ŷ sin θ (harmonic linearisation,
+:mod:`railstab.geometry.harmonic`, the one home of the harmonic linearisations of Δr):
 
     tanγe = (1/(2π ŷ)) ∫_0^{2π} Δr(ȳ + ŷ sin θ) sin θ dθ,
 
@@ -43,6 +44,7 @@ import numpy as np
 
 from .. import _checks
 from .build import flange_contact
+from .harmonic import harmonic_conicity, mean_delta_r
 from .tables import COL_DELTA_R, ContactTable
 
 _PANELS, _NODES = 128, 8
@@ -176,14 +178,10 @@ def _en15302(dr: _DeltaR, amp: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _harmonic(dr: _DeltaR, amp: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    theta = (np.arange(_N_THETA) + 0.5) * (2.0 * math.pi / _N_THETA)
-    sin = np.sin(theta)
     lo = dr.y[0] + amp
     hi = dr.y[-1] - amp
-    bias = _bisect(lambda c: np.mean(dr.delta_r(c[:, None] + amp[:, None] * sin[None, :]),
-                                     axis=1), lo, hi)
-    vals = dr.delta_r(np.nan_to_num(bias)[:, None] + amp[:, None] * sin[None, :])
-    tg = np.mean(vals * sin[None, :], axis=1) / amp
+    bias = _bisect(lambda c: mean_delta_r(dr.y, dr.dr, amp, _N_THETA, c), lo, hi)
+    tg = harmonic_conicity(dr.y, dr.dr, amp, _N_THETA, np.nan_to_num(bias))
     return np.where(np.isfinite(bias), tg, np.nan), bias
 
 

@@ -67,6 +67,7 @@ from ..contact import (
     law_options,
 )
 from ..contact.laws.she import she_longitudinal_tangent
+from ..geometry.harmonic import sampler
 from ..geometry.tables import (
     COL_A_LEFT,
     COL_A_RIGHT,
@@ -593,10 +594,11 @@ def gaussian_slopes(rows_of, sigma: float, y_range: tuple[float, float],
 
 
 def first_harmonic_slopes(rows_of, amplitude: float, n_theta: int = 64) -> np.ndarray:
-    """In-phase first harmonic of every column about y = 0 at ``amplitude`` [m] -> [1/m]."""
-    theta = (np.arange(n_theta) + 0.5) * (2.0 * np.pi / n_theta)
-    rows = rows_of(amplitude * np.sin(theta))
-    return (rows * np.sin(theta)[:, None]).sum(axis=0) * (2.0 / n_theta) / amplitude
+    """In-phase first harmonic of every column about y = 0 at ``amplitude`` [m] -> [1/m]
+    (:func:`railstab.geometry.harmonic.sampler`: the harmonic linearisation of Δr and of the
+    other columns)."""
+    y, w = sampler(amplitude, n_theta)
+    return w @ rows_of(y)
 
 
 def make_contact(table: ContactTable, law: str, friction: float, young_modulus: float,

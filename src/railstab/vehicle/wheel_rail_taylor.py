@@ -32,6 +32,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ..contact import creep_kernel
+from ..geometry.harmonic import sampler
 from .elements.base import HARMONIC_POINTS
 from .wheel_rail import (
     A1_L,
@@ -119,9 +120,10 @@ def derivative_sampler(half_width: float) -> tuple[np.ndarray, np.ndarray]:
 
 def harmonic_sampler(amplitude: float, n: int = HARMONIC_POINTS
                      ) -> tuple[np.ndarray, np.ndarray]:
-    """(points [m], weights [1/m]) of the in-phase first harmonic at ``amplitude`` [m]."""
-    theta = (np.arange(n) + 0.5) * (2.0 * np.pi / n)
-    return amplitude * np.sin(theta), 2.0 * np.sin(theta) / (n * amplitude)
+    """(points [m], weights [1/m]) of the in-phase first harmonic at ``amplitude`` [m]
+    (:func:`railstab.geometry.harmonic.sampler`, the one home of the harmonic linearisation
+    of Δr and the other geometric functions of y)."""
+    return sampler(amplitude, n)
 
 
 def side_functions(element: WheelRailContact, rows: np.ndarray, load: float, side: int

@@ -155,16 +155,13 @@ def _rising(points: list[QuasilinearPoint], bounds: tuple[float, float]) -> bool
 def harmonic_conicity(table, amplitudes: np.ndarray) -> np.ndarray:
     """The first-harmonic equivalent conicity λ(A) = b₁(Δr) / (2A) [-] of the table's
     rolling-radius difference over y = A sin θ, for every amplitude [m] (EN 15302's harmonic
-    linearisation of Δr, written here without its monotonicity check: a Δr that falls
-    somewhere gives a lower or negative value, not an error)."""
+    linearisation of Δr, :func:`railstab.geometry.harmonic.harmonic_conicity`, without the
+    conicity command's monotonicity check: a Δr that falls somewhere gives a lower or negative
+    value, not an error)."""
+    from ...geometry.harmonic import harmonic_conicity as conicity
     from ...geometry.tables import COL_DELTA_R
 
-    theta = (np.arange(CONICITY_PHASES) + 0.5) * (2.0 * np.pi / CONICITY_PHASES)
-    s = np.sin(theta)
-    y = np.outer(amplitudes, s)
-    dr = np.interp(y, table.y, table.data[:, COL_DELTA_R])
-    b1 = 2.0 * np.mean(dr * s, axis=1)
-    return b1 / (2.0 * amplitudes)
+    return conicity(table.y, table.data[:, COL_DELTA_R], amplitudes, CONICITY_PHASES)
 
 
 def coarse_grid(a_min: float, a_max: float, clearance: float | None,
