@@ -171,17 +171,19 @@ def test_friction_first_harmonic_is_den_hartogs(model):
                                   if element_type(k).harmonic_of_exact_law])
 def test_first_harmonic_is_that_of_the_exact_force(model, name):
     # for these the equivalent stiffness is the first harmonic of the exact force over the
-    # cycle (closed form, quadrature or the periodic solution): the force's own harmonics,
-    # sampled at 1024 points (midpoint rule; O(1/P²) across the laws' kinks), agree with N û
+    # cycle (closed form, quadrature, the periodic solution or the contact's exact describing
+    # function): the force's own harmonics, sampled at 1024 points (midpoint rule; O(1/P²)
+    # across the laws' kinks), agree with N û, at the typical amplitudes of the type
     el = model.element(name)
-    amp = 2.5 * float(el.example_scales[0][0])
     omega = 2 * math.pi * 3.0
-    u_hat = np.array([amp * np.exp(0.7j)])
+    direction = np.array([1.0, 0.3 - 0.2j])[:el.m]
+    u_hat = np.asarray(el.example_scales[0]) * direction * np.exp(0.7j)
     face = el.first_harmonic(Cycle.harmonic(u_hat, omega, SPEED, points=1024))
-    first = face.force_harmonics[1, 0]
-    assert first == pytest.approx(face.stiffness[0, 0] * u_hat[0], rel=2e-4)
-    assert abs(face.force_harmonics[0, 0]) < 1e-9 * abs(first)  # odd law: no mean
-    assert face.force_harmonics.shape == (HIGHEST_HARMONIC + 1, 1)
+    first = face.force_harmonics[1]
+    np.testing.assert_allclose(first, face.stiffness @ u_hat, rtol=0,
+                               atol=2e-4 * np.abs(first).max())
+    assert np.abs(face.force_harmonics[0]).max() < 1e-9 * np.abs(first).max()  # odd: no mean
+    assert face.force_harmonics.shape == (HIGHEST_HARMONIC + 1, el.m)
 
 
 def test_harmonic_cycle_and_samples():

@@ -205,8 +205,6 @@ class WheelsetContact(NonlinearElement):
     Params = ContactParams
     kernel = contact_kernel
     example_scales = ((8e-3, 3e-3), (0.05, 0.05), ())
-    # the energy-balance equivalent of the creep forces, not the first harmonic of its forces
-    harmonic_of_exact_law = False
 
     name: str
     coordinates: np.ndarray

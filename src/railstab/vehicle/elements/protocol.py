@@ -114,8 +114,7 @@ class NonlinearElement(ABC):
         element, for the protocol tests' random samples [SI].
     harmonic_of_exact_law : bool
         Whether the first-harmonic face is the first harmonic of the ``forces`` face (False:
-        of an idealised law, as Coulomb friction's against its regularised ``forces``, or an
-        energy-balance equivalent, as the contact's).
+        of an idealised law, as Coulomb friction's against its regularised ``forces``).
     harmonic_tends_to_taylor : bool
         Whether the first-harmonic face tends to the Taylor face as the amplitude -> 0
         (Gelb & Vander Velde 1968; False for Coulomb friction).
