@@ -69,7 +69,7 @@ def _discover() -> None:
         if info.name not in _HELPERS:
             importlib.import_module(f"{__name__}.{info.name}")
     # every type's group namedtuple exists before any compiled function's disk cache is
-    # read: its index names the groups of every model it has seen (elements.base.group_type)
+    # read: its index names the groups of every model it has seen (elements.packing.group_type)
     for cls in _TYPES:
         group_type(cls.Params)
 
