@@ -28,6 +28,7 @@ blow-off).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 from typing import Any, NamedTuple
@@ -79,11 +80,15 @@ class Dashpot(RateLaw, NonlinearElement):
     label = "hydraulic dashpot with blow-off"
     order = 32
     section = "dampers"
-    kind_field = True
     fields = {
         **point_fields("x"),
         **BILINEAR_FIELDS,
+        "damping": dataclasses.replace(BILINEAR_FIELDS["damping"], required=True),
     }
+    example = {"name": "lateral_dashpot", "kind": "dashpot", "between": ["frame", "ground"],
+               "at": [0.0, 1.0, 0.45], "direction": "y", "damping": 2.0e4,
+               "blowoff_force": 600.0, "damping_after": 2.0e3}
+    example_scales = ((0.01,), (0.1,), ())
     Params = DashpotParams
     kernel = dashpot_kernel
 
@@ -99,13 +104,7 @@ class Dashpot(RateLaw, NonlinearElement):
         out: list[NonlinearElement] = []
         for item in section_items(context.params, cls):
             where = f"dampers.{item['name']}"
-            if item["series_stiffness"] is not None or item["velocity"] or item["force"]:
-                raise ValueError(f"{where}: kind dashpot takes damping, blowoff_force and "
-                                 f"damping_after only (a series stiffness or a table: kind "
-                                 f"maxwell)")
             c1, blow, c2 = item["damping"], item["blowoff_force"], item["damping_after"]
-            if c1 is None:
-                raise ValueError(f"{where}.damping: must be > 0, got None")
             if blow is not None and c2 is None:
                 raise ValueError(f"{where}.damping_after: must be > 0 with a blow-off, got None")
             for name, t in point_coordinates(item, context.frames, context.n_dof):
@@ -143,6 +142,10 @@ class Dashpot(RateLaw, NonlinearElement):
             return self.damping
         shape = saturation_shape(vb / velocity_amplitude)
         return self.damping_after + (self.damping - self.damping_after) * shape
+
+    def kinks(self) -> tuple[float, ...]:
+        vb = self.blowoff_velocity
+        return (vb, -vb) if math.isfinite(vb) else ()
 
     def harmonic_report(self, velocity_amplitude: float) -> dict[str, Any]:
         """Peak force [N] and whether the blow-off acts, at the velocity amplitude [m/s]."""
