@@ -10,6 +10,8 @@ from typing import Any
 
 import numpy as np
 
+from ...numerics import numba_cache  # noqa: F401  (stale caches of moved groups are misses)
+
 
 def finite_or_huge(x: float) -> float:
     """An infinite parameter (no blow-off) as 1e300 for compiled kernels."""
