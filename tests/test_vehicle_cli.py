@@ -1,10 +1,15 @@
 """CLI of the model commands: show, eigen, critical (linear)."""
 
+import csv
 import json
+import math
 
+import numpy as np
 import pytest
 
 import railstab
+from figcheck import assert_png_drawn, capture_figures, has_curve
+from railstab.analysis.linear.modes import eigen
 
 
 def test_show_yaml_round_trip(cli, tmp_path):
@@ -25,16 +30,50 @@ def test_critical_linear_json_keys(cli):
         assert key in data
     assert data["method"] == "linear"
     assert data["critical_speed_kmh"] == pytest.approx(3.6 * data["critical_speed_ms"])
+    # README, bogie6 table: the linear critical speed is 224.8 km/h at every clearance
+    assert data["critical_speed_kmh"] == pytest.approx(224.8, abs=0.05)
+    # the definition, checked on the eigenvalues themselves: the largest real part of an
+    # oscillatory eigenvalue changes sign there, at the reported frequency
+    model = railstab.load("bogie6")
+    v = data["critical_speed_ms"]
+
+    def growth(speed):
+        lam = eigen(model, speed).eigenvalues
+        return lam[lam.imag > 0.1].real.max()
+
+    assert growth(0.998 * v) < 0.0 < growth(1.002 * v)
+    lam = eigen(model, v).eigenvalues
+    top = lam[lam.imag > 0.1][np.argmax(lam[lam.imag > 0.1].real)]
+    assert data["frequency_hz"] == pytest.approx(top.imag / (2 * math.pi), rel=1e-3)
 
 
-def test_eigen_writes_csv_and_png(cli, tmp_path):
-    png, csv = tmp_path / "e.png", tmp_path / "e.csv"
-    code, _, _ = cli("eigen", "wickens", "--speeds", "10:50:10m/s", "--plot", str(png),
-                     "-o", str(csv))
-    assert code == 0
-    assert png.stat().st_size > 10_000
-    header = csv.read_text().splitlines()[0]
-    assert "speed_kmh" in header and "damping_ratio" in header
+def test_eigen_writes_csv_and_png(cli, tmp_path, monkeypatch):
+    figures = capture_figures(monkeypatch)
+    png, table = tmp_path / "e.png", tmp_path / "e.csv"
+    code, _, err = cli("eigen", "wickens", "--speeds", "10:50:10m/s", "--plot", str(png),
+                       "-o", str(table))
+    assert code == 0, err
+    rows = list(csv.DictReader(table.open()))
+    speeds = sorted({float(r["speed_ms"]) for r in rows})
+    assert speeds == pytest.approx([10.0, 20.0, 30.0, 40.0, 50.0])
+    for r in rows:  # each row is one eigenvalue λ: ζ = -Re λ / |λ|, f = |Im λ| / 2π, 3.6 km/h
+        lam = complex(float(r["real"]), float(r["imag"]))
+        assert float(r["speed_kmh"]) == pytest.approx(3.6 * float(r["speed_ms"]), rel=1e-12)
+        assert float(r["damping_ratio"]) == pytest.approx(-lam.real / abs(lam), rel=1e-9)
+        assert float(r["frequency_hz"]) == pytest.approx(abs(lam.imag) / (2 * math.pi),
+                                                         rel=1e-9)
+    # the figure draws the damping ratio vs speed of the table's oscillatory modes up to 30 Hz
+    # (plot_eigen_sweep's frequency range)
+    (fig,) = figures
+    assert_png_drawn(png, fig)
+    drawn = 0
+    for mode in sorted({r["mode"] for r in rows}):
+        own = [r for r in rows if r["mode"] == mode]
+        if 0.05 < max(float(r["frequency_hz"]) for r in own) <= 30.0:
+            drawn += 1
+            assert has_curve(fig, [float(r["speed_kmh"]) for r in own],
+                             [float(r["damping_ratio"]) for r in own]), mode
+    assert drawn >= 2
 
 
 @pytest.mark.parametrize("args,needle", [
