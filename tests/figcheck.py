@@ -40,7 +40,8 @@ def assert_png_drawn(path: str | Path, fig: Figure | None = None,
         assert image.format == "PNG", image.format
         if fig is not None:
             width, height = fig.get_size_inches() * fig.dpi
-            assert image.size == (round(width), round(height)), (image.size, width, height)
+            assert abs(image.size[0] - width) < 1 and abs(image.size[1] - height) < 1, \
+                (image.size, width, height)
         grey = np.asarray(image.convert("L"), dtype=float)
     ink = float((grey < 240).mean())
     assert min_ink < ink < 0.9, f"{path}: {ink:.1%} of the pixels drawn"

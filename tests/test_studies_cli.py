@@ -1,10 +1,16 @@
 """The study commands: results and files, and bad input as one line with exit code 2."""
 
+import base64
 import csv
+import json
+from html.parser import HTMLParser
 
 import pytest
 
+from figcheck import assert_png_drawn, capture_figures, has_curve
+from railstab.analysis.linear import critical_speed
 from railstab.studies.sweep import sweep
+from railstab.vehicle.load import load, read_parameters
 
 
 def _error_line(err):
@@ -42,7 +48,8 @@ def test_bad_input_is_one_line_and_exit_2(cli, args, match, tmp_path, monkeypatc
     assert not trace.exists()  # nothing was computed
 
 
-def test_sweep_command_writes_what_the_api_computes(cli, tmp_path):
+def test_sweep_command_writes_what_the_api_computes(cli, tmp_path, monkeypatch):
+    figures = capture_figures(monkeypatch)
     out, fig = tmp_path / "w.csv", tmp_path / "w.png"
     code, stdout, err = cli("sweep", "wickens", "--param", "contact.conicity=0.1:0.3:3",
                             "--method", "linear", "--executor", "serial", "-o", str(out),
@@ -53,14 +60,19 @@ def test_sweep_command_writes_what_the_api_computes(cli, tmp_path):
     api = sweep("wickens", {"contact.conicity": [0.1, 0.2, 0.3]}, "linear", executor="serial")
     assert [float(r["critical_speed_ms"]) for r in rows] == [r["critical_speed_ms"]
                                                             for r in api.rows()]
-    assert fig.stat().st_size > 5_000
+    # the figure draws the written critical speeds [km/h] over the conicity
+    (figure,) = figures
+    assert_png_drawn(fig, figure)
+    assert has_curve(figure, [0.1, 0.2, 0.3], [3.6 * float(r["critical_speed_ms"])
+                                               for r in rows])
     code, stdout, _ = cli("sweep", "wickens", "--param", "contact.conicity=0.1:0.3:3",
                           "--method", "linear", "--executor", "serial", "-o", str(out),
                           "--resume")
     assert code == 0 and "0 computed, 3 from the journal" in stdout
 
 
-def test_sensitivity_and_optimise_commands(cli, tmp_path):
+def test_sensitivity_and_optimise_commands(cli, tmp_path, monkeypatch):
+    figures = capture_figures(monkeypatch)
     out, fig = tmp_path / "s.csv", tmp_path / "s.png"
     code, stdout, err = cli("sensitivity", "bogie6", "--method", "linear", "--param",
                             "springs.primary_*.stiffness.x", "--param", "contact.conicity",
@@ -68,7 +80,19 @@ def test_sensitivity_and_optimise_commands(cli, tmp_path):
     assert code == 0, err
     rows = list(csv.DictReader(out.open()))
     assert [r["rank"] for r in rows] == ["1", "2"]
-    assert fig.stat().st_size > 5_000
+    # the central difference of the default 5 % step about the nominal (linear) critical
+    # speed, ranked by its size
+    v0 = critical_speed(load("bogie6")).critical_speed_ms
+    s = [float(r["sensitivity"]) for r in rows]
+    for r, value in zip(rows, s, strict=True):
+        vp, vm = float(r["v_plus_ms"]), float(r["v_minus_ms"])
+        assert value == pytest.approx((vp - vm) / (2 * 0.05 * v0), rel=1e-9)
+    assert abs(s[0]) >= abs(s[1])
+    # the bars are those sensitivities, the first ranked on top
+    (figure,) = figures
+    assert_png_drawn(fig, figure)
+    bars = [p.get_width() for p in figure.axes[0].patches]
+    assert bars == pytest.approx(s[::-1], rel=1e-12)
     d = tmp_path / "opt"
     code, stdout, err = cli("optimise", "bogie6", "--param",
                             "springs.primary_*.stiffness.x=2e6:3e7", "--objective", "linear",
@@ -78,10 +102,74 @@ def test_sensitivity_and_optimise_commands(cli, tmp_path):
     assert {p.name for p in d.iterdir()} >= {"journal.jsonl", "history.csv", "result.json",
                                              "best.yaml", "optimisation.png"}
     assert "best" in stdout
+    # the best point is the fastest feasible evaluation of the history, inside the bounds,
+    # and best.yaml is a model with that stiffness and that critical speed (computed anew)
+    best = json.loads((d / "result.json").read_text())["best"]
+    history = list(csv.DictReader((d / "history.csv").open()))
+    assert best["critical_speed_ms"] == max(float(r["critical_speed_ms"]) for r in history
+                                            if r["feasible"] == "True")
+    kx = best["values"]["springs.primary_*.stiffness.x"]
+    assert 2e6 <= kx <= 3e7
+    model = load(d / "best.yaml")
+    assert critical_speed(model).critical_speed_ms == pytest.approx(best["critical_speed_ms"],
+                                                                    rel=1e-9)
+    springs = {sp["name"]: sp["stiffness"][0] for sp in read_parameters(d / "best.yaml")["springs"]}
+    assert springs["primary_ws1"] == springs["primary_ws2"] == kx
+    assert_png_drawn(d / "optimisation.png")
+
+
+class _Tables(HTMLParser):
+    """The cells of every <table> of a page, and the PNG images inlined in it."""
+
+    def __init__(self):
+        super().__init__()
+        self.tables, self.images, self._cell = [], [], None
+
+    def handle_starttag(self, tag, attrs):
+        if tag == "table":
+            self.tables.append([])
+        elif tag == "tr":
+            self.tables[-1].append([])
+        elif tag in ("td", "th"):
+            self._cell = ""
+        elif tag == "img":
+            src = dict(attrs)["src"]
+            assert src.startswith("data:image/png;base64,")
+            self.images.append(base64.b64decode(src.split(",", 1)[1]))
+
+    def handle_data(self, data):
+        if self._cell is not None:
+            self._cell += data
+
+    def handle_endtag(self, tag):
+        if tag in ("td", "th"):
+            self.tables[-1][-1].append(self._cell.strip())
+            self._cell = None
 
 
 def test_report_command(cli, tmp_path):
     out = tmp_path / "r.html"
     code, stdout, err = cli("report", "wickens", "-o", str(out), "--no-nonlinear")
     assert code == 0, err
-    assert out.read_text().startswith("<!DOCTYPE html>")
+    page = _Tables()
+    page.feed(out.read_text(encoding="utf-8"))
+    # the critical-speed table holds the numbers of the API, each speed in both units
+    header, *rows = page.tables[0]
+    assert header[:5] == ["method", "definition", "V [km/h]", "V [m/s]", "f [Hz]"]
+    by_method = {r[0]: r for r in rows}
+    lin = critical_speed(load("wickens"))
+    assert by_method["linear"][2] == f"{lin.critical_speed_kmh:.1f}"
+    assert float(by_method["linear"][4]) == pytest.approx(lin.frequency_hz, rel=1e-3)
+    assert by_method["nonlinear"][-1] == "left out (--no-nonlinear)"
+    for r in rows[:2]:
+        assert float(r[2]) == pytest.approx(3.6 * float(r[3]), abs=0.05)
+    # the branch table: the quasilinear critical speed is the lowest speed of the branch
+    ql = next(r for r in rows if r[0].startswith("quasilinear"))
+    branch = next(t for t in page.tables if t[0][:2] == ["A [mm]", "V [km/h]"])
+    assert min(float(r[1]) for r in branch[1:]) == pytest.approx(float(ql[2]), abs=0.05)
+    # four figures, each a drawn PNG
+    assert len(page.images) >= 4
+    for k, data in enumerate(page.images):
+        path = tmp_path / f"img{k}.png"
+        path.write_bytes(data)
+        assert_png_drawn(path)
