@@ -15,6 +15,7 @@ from railstab.analysis.nonlinear import Perturbation, RunOptions, bisection, ram
 from railstab.analysis.quasilinear import (
     quasilinear_branch,
     quasilinear_critical_speed,
+    quasilinear_point,
     refine_fold,
 )
 from railstab.analysis.results import CriticalSpeedResult
@@ -58,11 +59,42 @@ def test_one_shape(results, name):
     assert not {"amplitude", "fold_speed", "refined_ms", "quasilinear_fold_ms"} & set(d)
 
 
-def test_each_result_states_its_own_definition(results):
-    res, _ = results
+def test_each_result_meets_its_own_definition(results):
+    """Each method's critical speed, checked against the definition it states, by an
+    independent evaluation at speeds 0.2 % either side of it."""
+    res, model = results
     assert len({r.definition for r in res.values()}) == len(res)
     assert {r.method for r in res.values()} == {"linear", "nonlinear", "quasilinear",
                                                 "refined_fold"}
+    # linear, "Hopf point": the largest real part of an oscillatory eigenvalue changes sign
+    v = res["linear"].critical_speed_ms
+    assert "Hopf point" in res["linear"].definition
+
+    def growth(speed):
+        lam = eigen(model, speed).eigenvalues
+        return lam[lam.imag > 0.1].real.max()
+
+    assert growth(0.998 * v) < 0.0 < growth(1.002 * v)
+    # quasilinear at A = 6 mm: the cycle of that amplitude decays below and grows above
+    v = res["quasilinear"].critical_speed_ms
+    assert "amplitude" in res["quasilinear"].definition
+    sigma = [quasilinear_point(model, f * v, 0.006).mode.eigenvalue.real for f in (0.998, 1.002)]
+    assert sigma[0] < 0.0 < sigma[1]
+    # nonlinear searches: every run below the bracket decays, every run above it hunts, and
+    # the critical speed lies in it
+    for name in ("bisection", "ramp"):
+        d = res[name].to_dict()
+        lo, hi = d["bracket_ms"]
+        assert lo <= d["critical_speed_ms"] <= hi
+        for run in d["runs"]:
+            if run["speed_ms"] <= lo:
+                assert not run["hunting"], (name, run)
+            elif run["speed_ms"] >= hi:
+                assert run["hunting"], (name, run)
+    # the fold of a branch: the lowest speed of the branch
+    fold = res["fold"]
+    branch = quasilinear_branch(model, np.array(fold.settings["amplitudes_m"]))
+    assert fold.critical_speed_ms == pytest.approx(np.nanmin(branch.speeds), rel=1e-12)
 
 
 def test_method_extras(results):
