@@ -8,6 +8,8 @@ Closed forms: a sinusoid of amplitude a e^{σt} changes by e^{σ Δt} - 1 over t
 """
 
 import math
+import re
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -36,10 +38,23 @@ def signal(sigma: float, amplitude: float = 3e-3, duration: float = 8.0):
     return t, amplitude * np.exp(sigma * (t - duration)) * np.sin(2 * np.pi * F * t)
 
 
-def test_default_is_20_cycles_2_percent_and_the_stated_hunting_amplitude():
+#: the defaults as docs/nonlinear.md ("The hunting criterion") states them
+DOC_N_CYCLES, DOC_REL_CHANGE, DOC_FLOOR_M = 20, 0.02, 0.1e-3
+
+
+def test_the_documented_defaults_are_the_code_defaults():
+    """The settings table of docs/nonlinear.md, parsed, against HuntingCriterion()."""
+    text = (Path(__file__).resolve().parents[1] / "docs" / "nonlinear.md").read_text()
+    section = text[text.index("### The hunting criterion"):]
+    table = dict(re.findall(r"^\| `(\w+)` \| ([^|]+) \|", section, re.M))
     c = HuntingCriterion()
-    assert (c.n_cycles, c.rel_change, c.amplitude_floor) == (20, 0.02, HUNTING_AMPLITUDE)
-    assert HUNTING_AMPLITUDE == 1e-4  # 0.1 mm
+    assert int(table["n_cycles"]) == c.n_cycles == DOC_N_CYCLES
+    assert float(table["rel_change"]) == c.rel_change == DOC_REL_CHANGE
+    assert "0.1 mm" in table["amplitude_floor"]
+    assert float(re.search(r"= ([0-9.e-]+) m", table["amplitude_floor"]).group(1)) \
+        == c.amplitude_floor == HUNTING_AMPLITUDE == pytest.approx(DOC_FLOOR_M, rel=1e-12)
+    # "None: the last half of the run"
+    assert "last half" in table["analysis_window"] and c.analysis_window is None
     assert c.window(30.0) == 15.0 and HuntingCriterion(analysis_window=4.0).window(30.0) == 4.0
 
 
@@ -47,8 +62,9 @@ def test_default_is_20_cycles_2_percent_and_the_stated_hunting_amplitude():
                                               (0.0, "limit_cycle"), (0.8, "limit_cycle"),
                                               (1.25, "diverging")])
 def test_growth_rate_threshold(factor, kind):
+    # σ* from the documented defaults, so the default criterion must behave as documented
     c = HuntingCriterion()
-    sigma_star = math.log1p(c.rel_change) / ((c.n_cycles - 0.5) * T)
+    sigma_star = math.log1p(DOC_REL_CHANGE) / ((DOC_N_CYCLES - 0.5) * T)
     t, x = signal(factor * sigma_star)
     r = c.classify(t, x)
     assert r.kind == kind
@@ -60,8 +76,7 @@ def test_growth_rate_threshold(factor, kind):
 
 def test_amplitude_floor():
     c = HuntingCriterion()
-    for amplitude, kind in ((0.9 * HUNTING_AMPLITUDE, "decaying"),
-                            (1.1 * HUNTING_AMPLITUDE, "limit_cycle")):
+    for amplitude, kind in ((0.9 * DOC_FLOOR_M, "decaying"), (1.1 * DOC_FLOOR_M, "limit_cycle")):
         t, x = signal(0.0, amplitude)
         assert c.classify(t, x).kind == kind
 
@@ -110,4 +125,4 @@ def test_refine_fold_records_its_criterion(wheelset):
     res = refine_fold(wheelset, branch)
     assert res.critical_speed_ms is None and not res.converged
     assert res.settings["criterion"] == HuntingCriterion().to_dict()
-    assert res.to_dict()["settings"]["criterion"]["n_cycles"] == 20
+    assert res.to_dict()["settings"]["criterion"]["n_cycles"] == DOC_N_CYCLES
