@@ -8,8 +8,12 @@ from __future__ import annotations
 
 import csv
 import json
+import math
 
+import numpy as np
 import pytest
+
+from figcheck import assert_png_drawn, capture_figures, curves
 
 
 def test_hertz_tractcurv_json(cli):
@@ -22,11 +26,42 @@ def test_hertz_tractcurv_json(cli):
     assert h["delta"] == pytest.approx(76.51e-6, rel=2e-3)
 
 
+def _table(out):
+    """The rows of a two-column rich table: {label: value}."""
+    cells = [line.split("│")[1:3] for line in out.splitlines() if line.count("│") == 3]
+    return {k.strip(): v.strip() for k, v in cells}
+
+
 def test_hertz_from_radii_table(cli):
     code, out, _ = cli("hertz", "--wheel-radius", "460mm", "--rail-radius", "300mm",
                        "--load", "80kN")
     assert code == 0
-    assert "semi-axis a (rolling) [mm]" in out and "peak pressure p0 [MPa]" in out
+    t = _table(out)
+    # cylinder on cylinder: A = 1/(2 R_wheel), B = 1/(2 R_rail); Hertz: p0 = 3 N / (2π a b)
+    A, B = (float(x) for x in t["curvatures A, B [1/m]"].split(","))
+    assert A == pytest.approx(1 / (2 * 0.46), rel=1e-4)
+    assert B == pytest.approx(1 / (2 * 0.30), rel=1e-4)
+    a, b = float(t["semi-axis a (rolling) [mm]"]), float(t["semi-axis b (lateral) [mm]"])
+    assert a > b  # A < B: the ellipse is longer in the rolling direction
+    assert float(t["a/b [-]"]) == pytest.approx(a / b, rel=1e-3)
+    assert float(t["peak pressure p0 [MPa]"]) == pytest.approx(
+        3 * 80e3 / (2 * math.pi * a * b * 1e-6) * 1e-6, rel=1e-3)
+
+
+def test_creep_units_and_table(cli):
+    code, out, _ = cli("creep", "--law", "polach", "--xi", "0.2%", "--wheel-radius", "460mm",
+                       "--rail-radius", "300mm", "--k-s", "0.4", "--speed", "100km/h",
+                       "--friction-a", "0.4", "--friction-b", "0.6")
+    assert code == 0
+    assert "Fx [N]" in out and "k_S=0.4" in out
+    assert f"speed={100 / 3.6!r}" in " ".join(out.split())  # 100 km/h in m/s
+    t = _table(out)
+    assert t["ξ, η [-]; φ [1/m]"] == "0.002, 0; 0"
+    fx = float(t["Fx [N]"])
+    # pure longitudinal creepage: the force opposes ξ, no lateral force, within μ N
+    assert fx < 0.0 and float(t["Fy [N]"]) == 0.0
+    assert float(t["|F| / (μN) [-]"]) == pytest.approx(abs(fx) / (0.3 * 80e3), abs=1e-4)
+    assert abs(fx) < 0.3 * 80e3
 
 
 @pytest.mark.parametrize(
@@ -63,23 +98,28 @@ def test_creep_fastsim_example_json(cli):
     assert data["forces"]["fy"] / (0.3 * 82e3) == pytest.approx(-0.596, rel=0.01)
 
 
-def test_creep_units_and_table(cli):
-    code, out, _ = cli("creep", "--law", "polach", "--xi", "0.2%", "--wheel-radius", "460mm",
-                       "--rail-radius", "300mm", "--k-s", "0.4", "--speed", "100km/h",
-                       "--friction-a", "0.4", "--friction-b", "0.6")
-    assert code == 0
-    assert "Fx [N]" in out and "k_S=0.4" in out
-
-
-def test_creep_curve_writes_png_and_csv(cli, tmp_path):
+def test_creep_curve_writes_png_and_csv(cli, tmp_path, monkeypatch):
+    figures = capture_figures(monkeypatch)
     png = tmp_path / "curve.png"
     code, out, err = cli("creep-curve", "--law", "she", "--direction", "lateral",
                          "--points", "11", "-o", str(png))
     assert code == 0, err
-    assert png.stat().st_size > 1000 and png.read_bytes()[:4] == b"\x89PNG"
     rows = list(csv.DictReader((tmp_path / "curve.csv").open()))
     assert len(rows) == 11
-    assert float(rows[0]["she Fy [N]"]) > 0.0 > float(rows[-1]["she Fy [N]"])  # −F opposes η
+    eta = np.array([float(r["creepage [-] or [1/m]"]) for r in rows])
+    fy = np.array([float(r["she Fy [N]"]) for r in rows])
+    # the default sweep ±1 %, the default μ N = 0.3 × 80 kN (--help): −F opposes η, the
+    # curve is odd in η, zero at η = 0 and bounded by Coulomb's μ N, which it reaches at 1 %
+    assert eta == pytest.approx(np.linspace(-0.01, 0.01, 11), abs=1e-15)
+    assert fy[0] > 0.0 > fy[-1]
+    assert fy == pytest.approx(-fy[::-1], rel=1e-12, abs=1e-9) and fy[5] == pytest.approx(0.0)
+    assert np.abs(fy).max() <= 0.3 * 80e3 * (1 + 1e-12)
+    assert abs(fy[0]) == pytest.approx(0.3 * 80e3, rel=1e-6)
+    # the figure draws those forces as −Fy / (μ N)
+    (fig,) = figures
+    assert_png_drawn(png, fig)
+    assert any(y == pytest.approx(-fy / (0.3 * 80e3), rel=1e-12, abs=1e-15)
+               for _, y in curves(fig) if y.size == 11)
 
 
 @pytest.mark.slow
