@@ -203,9 +203,10 @@ def test_figure_6_iteration_converges_from_the_taylor_start():
     assert point.history[-1]["speed_ms"] == pytest.approx(point.speed, rel=1e-3)
 
 
-def test_figures_are_figures():
+def test_figures_draw_their_data():
     from matplotlib.figure import Figure
 
+    from figcheck import curves, has_curve
     from railstab.analysis.paper_tables import convergence_point, creep_curves
     from railstab.plots.alonso_gimenez import (
         plot_creep_force_curves,
@@ -213,11 +214,31 @@ def test_figures_are_figures():
         plot_paper_tables,
     )
 
-    rows = [{"clearance_mm": 1.0, "paper_nonlinear_kmh": 136.5, "linear_kmh": 138.4,
-             "nonlinear_kmh": None}]
-    assert isinstance(plot_paper_tables(rows), Figure)
-    assert len(plot_creep_force_curves(creep_curves()).axes) == 2
-    assert isinstance(plot_iteration(list(convergence_point().history)), Figure)
+    rows = [{"clearance_mm": c, "paper_nonlinear_kmh": p, "linear_kmh": 138.4,
+             "nonlinear_kmh": None} for c, p in ((1.0, 136.5), (4.0, 129.5))]
+    fig = plot_paper_tables(rows)
+    assert isinstance(fig, Figure)
+    assert has_curve(fig, [1.0, 4.0], [136.5, 129.5]) and has_curve(fig, [1.0, 4.0], [138.4] * 2)
+    # Figure 2: −F/(μN) vs creepage [%]; the linear law grows without bound, the nonlinear
+    # one saturates at Coulomb's μN
+    two = creep_curves()
+    fig = plot_creep_force_curves(two)
+    assert len(fig.axes) == 2
+    for ax, curve, comp in zip(fig.axes, two, ("fx", "fy"), strict=True):
+        lines = [(line.get_xdata(), line.get_ydata()) for line in ax.get_lines()
+                 if len(line.get_xdata()) == curve.creepage.size]
+        mu_n = curve.mu * curve.normal_load
+        for law, (x, y) in zip(curve.laws, lines, strict=True):
+            assert x == pytest.approx(100 * curve.creepage, rel=1e-12)
+            assert y == pytest.approx(-np.asarray(getattr(curve.forces[law], comp)) / mu_n,
+                                      rel=1e-12, abs=1e-15)
+        (_, linear), (_, nonlinear) = lines
+        assert linear[-1] > 1.0 and np.all(nonlinear <= 1.0 + 1e-9)
+    history = list(convergence_point().history)
+    fig = plot_iteration(history)
+    assert has_curve(fig, [h["iteration"] for h in history],
+                     [h["frequency_hz"] for h in history])
+    assert len(curves(fig)) >= 3
 
 
 @pytest.mark.slow
