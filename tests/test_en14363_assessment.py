@@ -129,8 +129,10 @@ def test_f0_from_the_sections_of_highest_rms():
 
 
 def test_csv_json_and_plot(tmp_path):
+    import csv
     import json
 
+    from figcheck import assert_png_drawn, has_curve
     from railstab.plots.figure import save_figure
     from railstab.plots.track import plot_stability_assessment
 
@@ -141,10 +143,29 @@ def test_csv_json_and_plot(tmp_path):
     a.to_json(tmp_path / "a.json")
     head = (tmp_path / "a.csv").read_text().splitlines()[0]
     assert head == "criterion,channel,distance_m,value,limit,unit"
+    rows = list(csv.DictReader((tmp_path / "a.csv").open()))
+    gain = _butterworth_zero_phase_gain(5.0, 3.0, 7.0)
+    for channel, amp in (("wheelset1", 8e3), ("wheelset2", 2e3)):
+        rms = [r for r in rows if r["criterion"] == "sum_y_rms" and r["channel"] == channel]
+        # 10 s at 50 m/s in 100 m windows every 10 m: the sine's rms A/√2 |H|² inside, the
+        # Q0 = 80 kN limit ½ (10 + 2·80/3) kN, in N
+        assert len(rms) == 40 and all(r["unit"] == "N" for r in rms)
+        assert [float(r["value"]) for r in rms[10:-10]] == pytest.approx(
+            [amp / math.sqrt(2) * gain] * 20, rel=2e-4)
+        assert all(float(r["limit"]) == pytest.approx(0.5 * (10e3 + 2 * 80e3 / 3), rel=1e-6)
+                   for r in rms)
     d = json.loads((tmp_path / "a.json").read_text())
     assert d["verdict"] == "pass" and d["criteria"][0]["f0_hz"] == pytest.approx(5.0, abs=0.05)
-    save_figure(plot_stability_assessment(a), tmp_path / "a.png")
-    assert (tmp_path / "a.png").stat().st_size > 10_000
+    fig = plot_stability_assessment(a)
+    png = save_figure(fig, tmp_path / "a.png")
+    assert_png_drawn(png, fig)
+    # the ΣY rms panel: each channel in kN at the window centres (+50 m), and the limit line
+    r = a["sum_y_rms"]
+    for j in range(2):
+        assert has_curve(fig, r.distance + 50.0, r.values[:, j] * 1e-3)
+    limit = [line.get_ydata()[0] for line in fig.axes[0].get_lines()
+             if line.get_linestyle() == "--"]
+    assert limit == pytest.approx([31.67], abs=5e-3)
 
 
 @pytest.mark.parametrize(("kwargs", "match"), [
