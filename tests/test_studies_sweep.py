@@ -105,17 +105,36 @@ def test_bad_method_settings_and_executor_fail_before_any_work(tmp_path, monkeyp
 
 
 def test_figures(serial, tmp_path):
+    from xml.etree import ElementTree
+
+    from matplotlib.collections import QuadMesh
     from matplotlib.figure import Figure
 
+    from figcheck import assert_png_drawn, has_curve
     from railstab.plots.figure import save_figure
     from railstab.plots.studies import plot_sweep
 
     fig = plot_sweep(serial)
     assert isinstance(fig, Figure) and len(fig.axes) >= 2  # the map and its colour bar
-    assert save_figure(fig, tmp_path / "map.png").stat().st_size > 10_000
+    # the map: the critical speeds [km/h] of the grid, kx along x and ky along y in MN/m,
+    # and a star on the highest
+    (mesh,) = [c for c in fig.axes[0].collections if isinstance(c, QuadMesh)]
+    speeds = np.array([[r["critical_speed_ms"] for r in serial.rows()]]).reshape(3, 2) * 3.6
+    assert np.asarray(mesh.get_array()).reshape(2, 3) == pytest.approx(speeds.T, rel=1e-12)
+    k = np.unravel_index(np.argmax(speeds), speeds.shape)
+    assert any(
+        line.get_marker() == "*" and line.get_xdata()[0] == pytest.approx(KX[k[0]] * 1e-6)
+        and line.get_ydata()[0] == pytest.approx(KY[k[1]] * 1e-6)
+        for line in fig.axes[0].get_lines())
+    assert_png_drawn(save_figure(fig, tmp_path / "map.png"), fig)
     one = sweep("bogie6", {"contact.table_half_width": [0.002, 0.03]}, "quasilinear", 0.005,
                 executor="serial")
-    assert save_figure(plot_sweep(one), tmp_path / "line.svg").read_text().startswith("<?xml")
+    line = plot_sweep(one)
+    # 1-D: the speed over the half-width in mm, the failed point left out of the line
+    v = one.rows()[1]["critical_speed_ms"]
+    assert has_curve(line, [2.0, 30.0], [np.nan, 3.6 * v])
+    svg = ElementTree.parse(save_figure(line, tmp_path / "line.svg")).getroot()
+    assert svg.tag == "{http://www.w3.org/2000/svg}svg"
 
 
 def test_fold_and_nonlinear_sweeps_agree():
