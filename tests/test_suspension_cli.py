@@ -8,20 +8,37 @@ Every bad input is one line on stderr naming the key or option, exit code 2 (REA
 import json
 import math
 
+import numpy as np
 import pytest
 
+from figcheck import assert_png_drawn, capture_figures
 from railstab.vehicle.builtin import YAW_DAMPER
 
 YD = "dampers.yaw_damper_frame1"
 
 
-def test_element_loop_text_and_json(cli, tmp_path):
+def _area(x, y):
+    """Area enclosed by the closed polygon (x, y) (shoelace formula)."""
+    return 0.5 * abs(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
+
+
+def test_element_loop_text_and_json(cli, tmp_path, monkeypatch):
+    figures = capture_figures(monkeypatch)
     png = tmp_path / "loop.png"
     code, out, err = cli("element-loop", "coach_yd", "--element", "yaw_damper_frame1",
                          "--amplitude", "0.2mm", "--frequency", "5Hz", "--plot", str(png))
     assert code == 0, err
     assert "yaw_damper_frame1 (maxwell)" in out and "blow-off not reached" in out
-    assert png.stat().st_size > 10_000
+    (fig,) = figures
+    assert_png_drawn(png, fig)
+    # the drawn loop, force [kN] over displacement [mm], encloses the energy a linear Maxwell
+    # element dissipates per cycle: π Im(k*) A² [J] (= mm kN), of amplitude 0.2 mm
+    ks, c1, w = YAW_DAMPER["series_stiffness"], YAW_DAMPER["damping"], 10 * math.pi
+    k_star = ks * 1j * w * c1 / (ks + 1j * w * c1)
+    x, y = fig.axes[0].get_lines()[0].get_data()
+    assert np.abs(x).max() == pytest.approx(0.2, rel=1e-3)
+    assert _area(np.asarray(x), np.asarray(y)) == pytest.approx(
+        math.pi * k_star.imag * 0.2e-3 ** 2, rel=1e-2)
     code, out, err = cli("element-loop", "coach_yd", "--element", "yaw_damper_frame1",
                          "--amplitude", "0.2mm", "--frequency", f"{10 * math.pi}rad/s",
                          "--json", "--samples", "64")

@@ -232,19 +232,25 @@ def test_measured_csv_errors_name_file_column_line(tmp_path, text, match):
 # ------------------------------------------------------------------------------ CLI
 
 
-def test_cli_writes_csv_and_png(cli, tmp_path):
+def test_cli_writes_csv_and_png(cli, tmp_path, monkeypatch):
     import json
 
+    from figcheck import assert_png_drawn, capture_figures, has_curve
+
+    figures = capture_figures(monkeypatch)
     out = tmp_path / "track.csv"
     code, stdout, err = cli("track-irregularity", "--spectrum", "erri-high", "--length", "1km",
                             "--seed", "1", "-o", str(out), "--json")
     assert code == 0, err
-    assert out.is_file() and (tmp_path / "track.png").stat().st_size > 10_000
     d = json.loads(stdout)
     assert d["source"]["seed"] == 1 and d["length_m"] == pytest.approx(1000.0)
     assert set(d["std_mm"]["alignment"]) == {"D1", "D2"}
     back = TrackIrregularity.from_csv(out)
     assert back.distance.size == 4001
+    # the figure beside the CSV draws the alignment it holds [mm] over the distance
+    (fig,) = figures
+    assert_png_drawn(tmp_path / "track.png", fig)
+    assert has_curve(fig, back.distance, back.component("alignment") * 1e3, rel=1e-6)
 
 
 @pytest.mark.parametrize(("args", "match"), [
