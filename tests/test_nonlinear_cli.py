@@ -3,20 +3,39 @@
 import csv
 import json
 
+import numpy as np
 import pytest
 
+from figcheck import assert_png_drawn, capture_figures, has_curve
 
-def test_simulate_writes_png_csv_and_json(cli, tmp_path):
+
+def test_simulate_writes_png_csv_and_json(cli, tmp_path, monkeypatch):
+    figures = capture_figures(monkeypatch)
     png, table = tmp_path / "run.png", tmp_path / "run.csv"
     code, out, _ = cli("simulate", "bogie6", "--speed", "234km/h", "--time", "4",
                        "--perturbation", "8mm", "--shape", "uniform", "--plot", str(png),
                        "-o", str(table))
     assert code == 0
     assert "65 m/s = 234.0 km/h" in out and "limit_cycle" in out and "EN 14363" in out
-    assert png.stat().st_size > 10_000
     with table.open() as fh:
         rows = list(csv.DictReader(fh))
     assert len(rows) == 2001 and "ws2.sum_Y_N" in rows[0]
+    t = np.array([float(r["t_s"]) for r in rows])
+    y = np.array([[float(r[f"ws{k}.y_m"]) for k in (1, 2)] for r in rows])
+    assert t[-1] == pytest.approx(4.0)
+    assert y[0] == pytest.approx([0.008, 0.008])  # the uniform 8 mm start
+    for r in rows[::100]:  # ΣY: the sum of the two wheels' lateral forces
+        for k in (1, 2):
+            assert float(r[f"ws{k}.sum_Y_N"]) == pytest.approx(
+                float(r[f"ws{k}.Y_left_N"]) + float(r[f"ws{k}.Y_right_N"]), rel=1e-9, abs=1e-6)
+    # the figure draws those displacements [mm] over time, with the ±6 mm flange clearance
+    (fig,) = figures
+    assert_png_drawn(png, fig)
+    for k in range(2):
+        assert has_curve(fig, t, y[:, k] * 1e3, rel=1e-6)
+    flange = sorted(line.get_ydata()[0] for line in fig.axes[0].get_lines()
+                    if line.get_linestyle() == ":")
+    assert flange == pytest.approx([-6.0, 6.0])
     code, out, _ = cli("simulate", "bogie6", "--speed", "50", "--time", "5s",
                        "--perturbation", "0mm", "--irregularity", "5mm", "--wavelength", "15m",
                        "--json")
