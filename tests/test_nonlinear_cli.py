@@ -74,16 +74,32 @@ def test_critical_nonlinear_text_and_perturbation(cli):
     assert "nonlinear critical speed (bisection)" in out and "start 5 mm" in out
 
 
-def test_bifurcation_nonlinear_files(cli, tmp_path):
+def test_bifurcation_nonlinear_files(cli, tmp_path, monkeypatch):
+    figures = capture_figures(monkeypatch)
     png, table = tmp_path / "b.png", tmp_path / "b.csv"
     code, out, err = cli("bifurcation", "bogie6", "--clearance", "10mm", "--speeds",
                          "50,58,66", "--time", "10s", "--plot", str(png), "-o", str(table))
     assert code == 0, err
     assert "stable branches" in out and "lowest speed with a sustained cycle" in out
-    assert png.stat().st_size > 10_000
     with table.open() as fh:
         rows = list(csv.DictReader(fh))
     assert {r["direction"] for r in rows} == {"down", "up"}
+    # README, bogie6 at C = 10 mm: nonlinear critical speed 193.6 km/h (53.8 m/s), linear
+    # 224.8 km/h (62.4 m/s). Coming down from hunting the cycle survives to 58 m/s and is gone
+    # at 50; going up from rest the equilibrium holds below the linear critical speed and hunts
+    # above it, on the same cycle as the down chain (one attractor)
+    kind = {(r["direction"], float(r["speed_ms"])): r["kind"] for r in rows}
+    assert kind == {("down", 66.0): "limit_cycle", ("down", 58.0): "limit_cycle",
+                    ("down", 50.0): "decaying", ("up", 50.0): "decaying",
+                    ("up", 58.0): "decaying", ("up", 66.0): "limit_cycle"}
+    amp = {(r["direction"], float(r["speed_ms"])): float(r["amplitude_mm"]) for r in rows}
+    assert amp[("up", 66.0)] == pytest.approx(amp[("down", 66.0)], rel=1e-3)
+    assert amp[("down", 66.0)] > 10.0  # beyond the flange clearance
+    # the figure draws the down chain's settled amplitudes [mm] over speed [km/h]
+    (fig,) = figures
+    assert_png_drawn(png, fig)
+    assert has_curve(fig, [180.0, 208.8, 237.6],
+                     [0.0, amp[("down", 58.0)], amp[("down", 66.0)]], rel=1e-6)
     code, out, _ = cli("bifurcation", "bogie6", "--clearance", "10mm", "--speeds",
                        "180:220:20km/h", "--time", "10", "--json")
     data = json.loads(out)
