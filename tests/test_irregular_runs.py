@@ -94,7 +94,10 @@ def test_first_exceedance_over_a_sweep():
     assert first_exceedance([rec(30.0, "pass")]) == {"sum_y_rms": None}
 
 
-def test_curving_cli_json_table_csv_and_plot(cli, tmp_path):
+def test_curving_cli_json_table_csv_and_plot(cli, tmp_path, monkeypatch):
+    from figcheck import assert_png_drawn, capture_figures
+
+    figures = capture_figures(monkeypatch)
     png, table = tmp_path / "curve.png", tmp_path / "curve.csv"
     code, out, err = cli("curving", "bogie6", "--radius", "1600m", "--cant", "110mm",
                          "--speed", "50", "--json", "--plot", str(png), "-o", str(table))
@@ -103,7 +106,12 @@ def test_curving_cli_json_table_csv_and_plot(cli, tmp_path):
     offsets = data["wheelset_offsets_m"]
     assert len(offsets) == 2 and all(y < 0 for y in offsets)  # outwards in a left curve
     assert data["curve"]["cant_mm"] == pytest.approx(110.0)
-    assert png.stat().st_size > 10_000
+    # the plan view marks each wheelset at its offset [mm]
+    (fig,) = figures
+    assert_png_drawn(png, fig)
+    marks = [line.get_ydata()[0] for line in fig.axes[1].get_lines()
+             if line.get_marker() == "o" and len(line.get_ydata()) == 1]
+    assert sorted(marks) == pytest.approx(sorted(y * 1e3 for y in offsets), rel=1e-9)
     with table.open() as fh:
         rows = list(csv.DictReader(fh))
     assert [r["wheelset"] for r in rows] == ["ws1", "ws2"]
