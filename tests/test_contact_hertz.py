@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import json
 import math
+import re
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -125,7 +127,13 @@ def test_to_dict_is_json():
 
 
 def test_steel_defaults_are_stated():
-    assert (STEEL_E, STEEL_NU) == (210e9, 0.28)
+    # the defaults as docs/contact.md states them: "E = 210 GPa, ν = 0.28 (G = 82.03 GPa)"
+    doc = (Path(__file__).resolve().parents[1] / "docs" / "contact.md").read_text()
+    e_gpa, nu_doc, g_gpa = (float(x) for x in re.search(
+        r"E = ([0-9.]+) GPa, ν = ([0-9.]+) \(G = ([0-9.]+) GPa\)", doc).groups())
+    assert (STEEL_E, STEEL_NU) == (e_gpa * 1e9, nu_doc)
+    # G = E / (2 (1 + ν)) for one material
+    assert g_gpa * 1e9 == pytest.approx(STEEL_E / (2 * (1 + STEEL_NU)), abs=0.005e9)
     G, nu, e_star = combined_elastic_constants()
     assert G == pytest.approx(210e9 / 2.56) and nu == pytest.approx(0.28)
     assert e_star == pytest.approx(210e9 / (2 * (1 - 0.28**2)))

@@ -20,7 +20,11 @@ BLOCKS = re.findall(r"```python\n(.*?)```", (REPO / "README.md").read_text(), re
 
 
 def test_the_readme_has_python_blocks():
+    # the blocks the slow test runs: found, and each one uses the package and prints
     assert BLOCKS, "README.md has no ```python block"
+    for block in BLOCKS:
+        assert re.search(r"^(import railstab|from railstab[.\w]* import)", block, re.M), block
+        assert "print(" in block, block
 
 
 @pytest.mark.slow

@@ -1,16 +1,35 @@
 """Vehicle files: validation with key paths, overrides, YAML round trip."""
 
+import re
+from pathlib import Path
+
 import pytest
 import yaml
 
 from railstab.vehicle.builtin import builtin_names, builtin_parameters
-from railstab.vehicle.load import read_parameters, to_yaml
+from railstab.vehicle.load import load, read_parameters, to_yaml
 
 
-def test_every_builtin_validates():
+def test_every_builtin_validates_and_has_the_documented_dofs(tmp_path):
+    """The "Built-in models" table of docs/vehicle.md (parsed): the same names as the registry,
+    and each model has the degrees of freedom (and damper states) the table states; each
+    validated parameter set reads back equal from its YAML."""
+    text = (Path(__file__).resolve().parents[1] / "docs" / "vehicle.md").read_text()
+    section = text[text.index("## Built-in models"):]
+    table = dict(re.findall(r"^\| `(\w+)` \| ([^|]+) \|", section, re.M))
+    assert list(table) == builtin_names()
     for name in builtin_names():
         params = read_parameters(name)
         assert params["name"] == name
+        path = tmp_path / f"{name}.yaml"
+        path.write_text(to_yaml(params))
+        assert read_parameters(path) == params
+        if params["contact"].get("table_file"):
+            continue  # DYTSI's table is not shipped (docs/validation.md): no model to build
+        model = load(name)
+        dofs, *damper = (int(n) for n in re.findall(r"\d+", table[name]))
+        assert model.n_dof == dofs, name
+        assert model.n_states == 2 * dofs + sum(damper), name
 
 
 def test_unknown_key_is_an_error_naming_its_path():
