@@ -7,6 +7,7 @@ docstrings are not our program output.
 
 from __future__ import annotations
 
+import json
 import math
 
 import numpy as np
@@ -232,8 +233,15 @@ def test_vectorised_broadcast_and_kernel_agree():
 def test_scalar_inputs_give_floats_and_json():
     f = creep_forces("polach", 1e-3, 0.0, 0.0, 80e3, 6e-3, 5e-3, 0.3)
     assert isinstance(f.fx, float)
-    d = f.to_dict()
-    assert d["law"] == "polach" and d["options"]["k_S"] == 1.0
+    # the scalar is the element of the broadcast call, and the JSON holds the same forces
+    arr = creep_forces("polach", np.array([1e-3, 2e-3]), 0.0, 0.0, 80e3, 6e-3, 5e-3, 0.3)
+    assert f.fx == arr.fx[0]
+    d = json.loads(json.dumps(f.to_dict()))
+    assert d["law"] == "polach" and (d["fx"], d["fy"], d["mz"]) == (f.fx, f.fy, f.mz)
+    # the default reduction factors are Polach's unreduced law, k_A = k_S = 1 (Polach 2005)
+    assert d["options"]["k_S"] == 1.0
+    assert creep_forces("polach", 1e-3, 0.0, 0.0, 80e3, 6e-3, 5e-3, 0.3, k_A=1.0,
+                        k_S=1.0).fx == f.fx
 
 
 @pytest.mark.parametrize("law", SATURATING)
