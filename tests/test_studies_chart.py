@@ -10,6 +10,7 @@ import json
 
 import pytest
 
+from figcheck import assert_png_drawn, capture_figures, has_curve
 from railstab.analysis.linear import KMH, critical_speed
 from railstab.analysis.quasilinear import quasilinear_critical_speed
 from railstab.geometry import equivalent_conicity
@@ -48,7 +49,8 @@ def test_chart_api_equals_the_analyses():
     assert rows[0]["tan_gamma_e"] != pytest.approx(rows[1]["tan_gamma_e"], rel=1e-3)
 
 
-def test_chart_cli_writes_csv_json_and_figure(cli, tmp_path):
+def test_chart_cli_writes_csv_json_and_figure(cli, tmp_path, monkeypatch):
+    figures = capture_figures(monkeypatch)
     out, fig = tmp_path / "chart.csv", tmp_path / "chart.png"
     args = ["stability-chart", "bogie6", "--wheels", "S1002", "--rails", "60E1@1:40,60E1@1:20",
             "--methods", "linear,quasilinear", "--executor", "serial"]
@@ -61,7 +63,13 @@ def test_chart_cli_writes_csv_json_and_figure(cli, tmp_path):
     assert float(rows[1]["linear_kmh"]) == pytest.approx(lin, rel=1e-9)
     assert float(rows[1]["quasilinear_kmh"]) == pytest.approx(ql, rel=1e-9)
     assert float(rows[1]["tan_gamma_e"]) == pytest.approx(tan_gamma, rel=1e-12)
-    assert fig.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    # the chart draws each method's critical speeds [km/h] over the cases' tanγe
+    (drawn,) = figures
+    assert_png_drawn(fig, drawn)
+    order = sorted(rows, key=lambda r: float(r["tan_gamma_e"]))
+    for method in ("linear", "quasilinear"):
+        assert has_curve(drawn, [float(r["tan_gamma_e"]) for r in order],
+                         [float(r[f"{method}_kmh"]) for r in order]), method
     assert "1:20" in text
     code, text, err = cli(*args, "--json")
     assert code == 0, err
