@@ -65,6 +65,18 @@ def test_time_history_rows(hunting):
     for name in ("t_s", "ws1.y_m", "ws1.psi_rad", "ws1.sum_Y_N", "ws2.N_left_N",
                  "ws2.Fx_right_N", "ws1.xi_left", "ws1.phi_right_1pm"):
         assert name in keys
+    # every 100th sample of the run itself: the state, ΣY and the contact history
+    sim, every = hunting, slice(None, None, 100)
+    w1, w2 = sim.model.wheelsets
+    column = {name: np.array([r[name] for r in rows]) for name in keys}
+    assert column["t_s"] == pytest.approx(sim.t[every], rel=0, abs=0)
+    assert column["ws1.y_m"] == pytest.approx(sim.x[every, w1.i_y], rel=0, abs=0)
+    assert column["ws1.psi_rad"] == pytest.approx(sim.x[every, w1.i_psi], rel=0, abs=0)
+    assert column["ws1.sum_Y_N"] == pytest.approx(sim.guiding_force_sum()[every, 0], rel=1e-12)
+    h2 = sim.contact_history(1)
+    assert column["ws2.N_left_N"] == pytest.approx(h2[every, OUT_N_L], rel=1e-12)
+    assert column["ws2.Fx_right_N"] == pytest.approx(h2[every, OUT_FX_R], rel=1e-12)
+    assert w2.name == "ws2"
     with pytest.raises(ValueError, match="every must be a positive integer"):
         hunting.rows(every=0)
 
