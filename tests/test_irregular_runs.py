@@ -152,6 +152,14 @@ def test_simulate_on_a_track_file_writes_the_assessment_quantities(cli, tmp_path
         rows = list(csv.DictReader(fh))
     for key in ("ws1.Y_left_N", "ws1.Q_right_N", "ws2.Y_over_Q_left", "frame@ws1.ay_mps2"):
         assert key in rows[0]
+    # the quantities hold what their names say: Y/Q is |Y| over Q (EN 14363 limits its size),
+    # ΣY the two wheels' Y
+    for r in rows[::50]:
+        for ws, side in (("ws1", "left"), ("ws2", "right")):
+            y, q = float(r[f"{ws}.Y_{side}_N"]), float(r[f"{ws}.Q_{side}_N"])
+            assert float(r[f"{ws}.Y_over_Q_{side}"]) == pytest.approx(abs(y) / q, rel=1e-9)
+        assert float(r["ws1.sum_Y_N"]) == pytest.approx(
+            float(r["ws1.Y_left_N"]) + float(r["ws1.Y_right_N"]), rel=1e-9, abs=1e-6)
     gappy = tmp_path / "gappy.csv"
     gappy.write_text("distance_m,alignment_mm\n0,0.1\n1,0.2\n50,0.3\n51,0.1\n52,0.0\n")
     code, _, err = cli("simulate", "bogie6", "--speed", "40", "--track", str(gappy))
