@@ -18,7 +18,7 @@ from pathlib import Path
 import pytest
 
 from railstab.vehicle import load as load_module
-from railstab.vehicle.builtin import BUILTIN, builtin_names
+from railstab.vehicle.builtin import BUILTIN
 
 REPO = Path(__file__).resolve().parents[1]
 #: a two-point linear sweep of bogie6 (seconds): what the studies run on a local pool
@@ -49,12 +49,6 @@ def test_python_m_railstab_is_the_cli(tmp_path):
     assert "sweep" in done.stdout and "critical" in done.stdout
 
 
-def test_the_registry_has_the_known_builtins():
-    # the names the help must list come from the registry itself
-    assert builtin_names() == list(BUILTIN)
-    assert {"bogie6", "coach", "coach_yd", "dtu_cooperrider"} <= set(BUILTIN)
-
-
 @pytest.mark.parametrize("command", ["show", "sweep"])
 def test_model_help_names_every_builtin(command, tmp_path):
     done = _railstab(command, "--help", cwd=tmp_path, timeout=120)
@@ -64,6 +58,11 @@ def test_model_help_names_every_builtin(command, tmp_path):
 
 
 def test_load_docstring_names_every_builtin():
+    # the registry is the "Built-in models" table of docs/vehicle.md (so the name checks
+    # here cannot pass on an empty registry)
+    doc = (REPO / "docs" / "vehicle.md").read_text()
+    table = re.findall(r"^\| `(\w+)` \|", doc[doc.index("## Built-in models"):], re.M)
+    assert table and set(table) == set(BUILTIN)
     assert _names(load_module.__doc__ or "") == set(BUILTIN)
 
 
