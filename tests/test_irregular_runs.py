@@ -95,7 +95,10 @@ def test_first_exceedance_over_a_sweep():
     assert first_exceedance([rec(30.0, "pass")]) == {"sum_y_rms": None}
 
 
-def test_curving_cli_json_table_csv_and_plot(cli, tmp_path):
+def test_curving_cli_json_table_csv_and_plot(cli, tmp_path, monkeypatch):
+    from figcheck import assert_png_drawn, capture_figures
+
+    figures = capture_figures(monkeypatch)
     png, table = tmp_path / "curve.png", tmp_path / "curve.csv"
     code, out, err = cli("curving", "bogie6", "--radius", "1600m", "--cant", "110mm",
                          "--speed", "180", "--json", "--plot", str(png), "-o", str(table))
@@ -104,7 +107,12 @@ def test_curving_cli_json_table_csv_and_plot(cli, tmp_path):
     offsets = data["wheelset_offsets_m"]
     assert len(offsets) == 2 and all(y < 0 for y in offsets)  # outwards in a left curve
     assert data["curve"]["cant_mm"] == pytest.approx(110.0)
-    assert png.stat().st_size > 10_000
+    # the plan view marks each wheelset at its offset [mm]
+    (fig,) = figures
+    assert_png_drawn(png, fig)
+    marks = [line.get_ydata()[0] for line in fig.axes[1].get_lines()
+             if line.get_marker() == "o" and len(line.get_ydata()) == 1]
+    assert sorted(marks) == pytest.approx(sorted(y * 1e3 for y in offsets), rel=1e-9)
     with table.open() as fh:
         rows = list(csv.DictReader(fh))
     assert [r["wheelset"] for r in rows] == ["ws1", "ws2"]
@@ -145,6 +153,14 @@ def test_simulate_on_a_track_file_writes_the_assessment_quantities(cli, tmp_path
         rows = list(csv.DictReader(fh))
     for key in ("ws1.Y_left_N", "ws1.Q_right_N", "ws2.Y_over_Q_left", "frame@ws1.ay_mps2"):
         assert key in rows[0]
+    # the quantities hold what their names say: Y/Q is |Y| over Q (EN 14363 limits its size),
+    # ΣY the two wheels' Y
+    for r in rows[::50]:
+        for ws, side in (("ws1", "left"), ("ws2", "right")):
+            y, q = float(r[f"{ws}.Y_{side}_N"]), float(r[f"{ws}.Q_{side}_N"])
+            assert float(r[f"{ws}.Y_over_Q_{side}"]) == pytest.approx(abs(y) / q, rel=1e-9)
+        assert float(r["ws1.sum_Y_N"]) == pytest.approx(
+            float(r["ws1.Y_left_N"]) + float(r["ws1.Y_right_N"]), rel=1e-9, abs=1e-6)
     gappy = tmp_path / "gappy.csv"
     gappy.write_text("distance_m,alignment_mm\n0,0.1\n1,0.2\n50,0.3\n51,0.1\n52,0.0\n")
     code, _, err = cli("simulate", "bogie6", "--speed", "144", "--track", str(gappy))
