@@ -29,6 +29,7 @@ nav:
       - Studies: studies.md
       - Plotting results: plotting.md
       - Results and their status: results.md
+      - Testing: testing.md
       - Reliability: reliability.md
       - Architecture: architecture.md
   - Validation:
