@@ -91,14 +91,14 @@ def test_status_is_checked():
     ("found", "not converged"),
 ])
 def test_studies_take_the_status_not_the_message(monkeypatch, expected, lie):
-    from railstab.analysis.linear import curve
+    from railstab.studies import points
 
-    real = curve.critical_speed_in_curve
+    real = points.critical_speed_in_curve
 
     def rewritten(*args, **kwargs):
         return dataclasses.replace(real(*args, **kwargs), message=lie)
 
-    monkeypatch.setattr(curve, "critical_speed_in_curve", rewritten)
+    monkeypatch.setattr(points, "critical_speed_in_curve", rewritten)
     lo, hi = {"found": (10.0, 90.0)}.get(expected) or CASES[expected]
     task = PointTask(0, base_parameters("bogie6"), (), Method("linear", v_min=lo, v_max=hi))
     row = evaluate_point(task)

@@ -18,7 +18,7 @@ Seydel, R. (2010). *Practical bifurcation and stability analysis*, 3rd ed., Spri
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
@@ -26,14 +26,12 @@ from ...numerics.roots import bisect_bracket
 from ...vehicle.elements.base import Cycle
 from ...vehicle.model import VehicleModel
 from ..criterion import HuntingCriterion
+from ..nonlinear.search import NonlinearCriticalSpeed
 from ..nonlinear.simulation import simulate
 from ..results import CriticalSpeedResult
 from ..status import Status
 from .branch import QuasilinearBranch
 from .point import QuasilinearPoint
-
-if TYPE_CHECKING:
-    from matplotlib.figure import Figure
 
 #: the definition of the refined fold
 DEFINITION = ("lowest speed of sustained hunting near the quasilinear fold: bisection on short "
@@ -81,26 +79,9 @@ class RefinedFold(CriticalSpeedResult):
                 "bracket_ms": None if self.bracket_ms is None else list(self.bracket_ms),
                 "n_runs": len(self.runs), "runs": list(self.runs)}
 
-    def plot(self, title: str = "", ax=None) -> Figure:
-        """The short runs of the refinement: each run's end amplitude [mm] vs its speed
-        [km/h], hunting or decaying, the final bracket and the critical speed
-        (:func:`railstab.plots.nonlinear.plot_search`).
-
-        Parameters
-        ----------
-        title : str
-            Figure title.
-        ax : matplotlib.axes.Axes, optional
-            Draw on this axes (default: a new figure).
-
-        Returns
-        -------
-        matplotlib.figure.Figure
-        """
-        # lazy: importing railstab must not import matplotlib
-        from ...plots.nonlinear import plot_search
-
-        return plot_search(self, title=title, ax=ax)
+    #: the short runs of the refinement, drawn as a nonlinear search's runs: each run's end
+    #: amplitude [mm] vs its speed [km/h], the final bracket and the critical speed
+    plot = NonlinearCriticalSpeed.plot
 
 
 def cycle_state(model: VehicleModel, point: QuasilinearPoint, amplitude: float) -> np.ndarray:
