@@ -58,8 +58,8 @@ def test_linear_critical_speed_plot_is_its_root_locus(wickens):
 # ------------------------------------------------------------------------------ nonlinear
 
 def test_simulation_plot_draws_the_wheelset_histories(wickens):
-    from railstab.analysis.nonlinear import Perturbation
     from railstab.analysis.criterion import ResponseClassification
+    from railstab.analysis.nonlinear import Perturbation
     from railstab.analysis.nonlinear.simulation import Simulation
 
     # a prescribed 1 mm, 2 Hz sway of both wheelsets (no time integration: no JIT compile)
