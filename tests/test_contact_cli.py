@@ -124,10 +124,27 @@ def test_creep_curve_writes_png_and_csv(cli, tmp_path, monkeypatch):
 
 @pytest.mark.slow
 def test_demo_writes_contact_outputs(cli, tmp_path):
+    from railstab.cli.demo import DEMO_CONTACT
+
     code, out, err = cli("demo", "--output-dir", str(tmp_path))
     assert code == 0, err
-    assert (tmp_path / "creep_curves.png").stat().st_size > 1000
-    header = next(csv.reader((tmp_path / "creep_curves.csv").open()))
-    for law in ("linear", "fastsim", "she", "polach"):
-        assert f"{law} Fx [N]" in header
     assert "lateral creep force" in out
+    with (tmp_path / "creep_curves.csv").open() as fh:
+        rows = [r for r in csv.DictReader(fh) if r["direction"] == "longitudinal"]
+    xi = np.array([float(r["creepage [-] or [1/m]"]) for r in rows])
+    force = {law: np.array([float(r[f"{law} Fx [N]"]) for r in rows])
+             for law in ("linear", "fastsim", "she", "polach")}
+    mu_n = DEMO_CONTACT["mu"] * DEMO_CONTACT["normal_load"]
+    small = int(np.argmin(np.where(xi != 0.0, np.abs(xi), np.inf)))
+    top = int(np.argmax(np.abs(xi)))
+    for law, f in force.items():
+        # the sweep runs from -ξmax to +ξmax: every law is odd in the creepage
+        np.testing.assert_allclose(f + f[::-1], 0.0, atol=1e-9 * mu_n)
+        if law == "linear":
+            continue
+        assert np.all(np.abs(f) <= mu_n * (1.0 + 1e-9))  # Coulomb: never beyond μN
+    for law in ("fastsim", "she"):
+        # Kalker's linear theory is their small-creepage limit (Kalker 1982; Shen, Hedrick &
+        # Elkins 1983) and at ξ = 1 % the contact is saturated near μN
+        assert force[law][small] == pytest.approx(force["linear"][small], rel=0.03)
+        assert abs(force[law][top]) >= 0.85 * mu_n

@@ -2,6 +2,7 @@
 
 import csv
 import json
+import re
 
 import numpy as np
 import pytest
@@ -73,6 +74,12 @@ def test_critical_nonlinear_text_and_perturbation(cli):
                        "--perturbation", "5mm")
     assert code == 0
     assert "nonlinear critical speed (bisection)" in out and "start 5 mm" in out
+    # README, bogie6 at C = 10 mm: the branch is subcritical, its fold (the lowest speed of
+    # hunting, from a large start) at 193.6 km/h, the linear Hopf point at 224.8 km/h. A 5 mm
+    # start hunts from a speed between the two, or just above the Hopf point: there the growth
+    # rate rises from zero with V - V_Hopf, and a run of finite length needs a margin (2 %)
+    kmh = float(re.search(r"([\d.]+) km/h", out).group(1))
+    assert 193.6 - 1.0 <= kmh <= 224.8 * 1.02
 
 
 def test_bifurcation_nonlinear_files(cli, tmp_path, monkeypatch):
