@@ -11,6 +11,7 @@ import json
 
 import pytest
 
+from figcheck import assert_png_drawn, capture_figures, has_curve
 from railstab.cli.geometry import parse_inclination
 from railstab.geometry import (
     ContactTable,
@@ -20,6 +21,7 @@ from railstab.geometry import (
     rail_60e1,
     s1002,
 )
+from railstab.geometry.tables import COL_DELTA_R
 
 
 def test_conicity_json(cli):
@@ -42,7 +44,8 @@ def test_conicity_table_text_and_harmonic(cli):
 
 
 @pytest.mark.slow
-def test_contact_table_csv_and_plot(cli, tmp_path):
+def test_contact_table_csv_and_plot(cli, tmp_path, monkeypatch):
+    figures = capture_figures(monkeypatch)
     csv_path, png = tmp_path / "t.csv", tmp_path / "t.png"
     code, out, err = cli("contact-table", "S1002", "UIC60", "-o", str(csv_path),
                          "--y-max", "8mm", "--step", "0.1mm", "--plot", str(png))
@@ -50,7 +53,10 @@ def test_contact_table_csv_and_plot(cli, tmp_path):
     table = ContactTable.from_csv(csv_path)
     assert table.n == 161 and table.dy == pytest.approx(1e-4)
     assert table.meta["wheel_left"] == "S1002"
-    assert png.stat().st_size > 50_000
+    # the figure draws the CSV's rolling-radius difference [mm] over y [mm]
+    (fig,) = figures
+    assert_png_drawn(png, fig)
+    assert has_curve(fig, table.y * 1e3, table.data[:, COL_DELTA_R] * 1e3, rel=1e-6)
 
 
 def test_elastic_option(cli, tmp_path):

@@ -168,7 +168,10 @@ def test_simulate_on_a_track_file_writes_the_assessment_quantities(cli, tmp_path
 
 
 @pytest.mark.slow
-def test_assess_cli_gives_a_verdict_per_criterion(cli, tmp_path):
+def test_assess_cli_gives_a_verdict_per_criterion(cli, tmp_path, monkeypatch):
+    from figcheck import assert_png_drawn, capture_figures
+
+    figures = capture_figures(monkeypatch)
     png = tmp_path / "assess.png"
     code, out, err = cli("assess", "coach", "--speed", "160km/h", "--spectrum", "erri-low",
                          "--seeds", "2", "--length", "300m", "--json", "--plot", str(png))
@@ -176,4 +179,13 @@ def test_assess_cli_gives_a_verdict_per_criterion(cli, tmp_path):
     data = json.loads(out)
     assert data["verdict"] == "pass" and data["seeds"] == [1, 2]
     assert {"sum_y_rms", "bogie_acc_rms", "y_q_2m"} <= set(data["criteria"])
-    assert png.stat().st_size > 10_000
+    sum_y = data["criteria"]["sum_y_rms"]
+    # the figure of ΣY rms vs distance: drawn, with the limit line [kN], and every sliding rms
+    # drawn at most the reported maximum, which one of them reaches
+    (fig,) = figures
+    assert_png_drawn(png, fig)
+    (panel,) = fig.axes
+    levels = [line.get_ydata() for line in panel.get_lines()]
+    assert any(np.allclose(y, sum_y["limit"] * 1e-3) for y in levels)
+    drawn = max(float(np.max(y)) for y in levels if not np.allclose(y, sum_y["limit"] * 1e-3))
+    assert drawn == pytest.approx(sum_y["max"] * 1e-3, rel=1e-9)
