@@ -48,6 +48,9 @@ def _run_python(code: str, cwd: Path) -> subprocess.CompletedProcess[str]:
 def test_the_readme_has_python_blocks():
     assert BLOCKS, "README.md has no ```python block"
     assert "```python" in FIRST_LOOK and SH_LINES, "the first look needs a python and an sh block"
+    for block in BLOCKS:  # what the slow test runs: each block uses the package and prints
+        assert re.search(r"^(import railstab|from railstab[.\w]* import)", block, re.M), block
+        assert "print(" in block, block
 
 
 def test_first_look_prints_what_the_readme_says(tmp_path):
