@@ -11,6 +11,7 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
+from .._checks import one_of
 from ..io.units import KMH, check_speed, parse_quantity, parse_speed, parse_speeds
 from .app import app
 from .common import (
@@ -98,9 +99,7 @@ def assess(
     if (speed is None) == (speeds is None):
         raise ValueError("--speed or --speeds: give exactly one")
     only_with("--nonlinear", nonlinear, speeds is not None, "with --speeds")
-    if spectrum not in spectrum_names():
-        raise ValueError(f"--spectrum: must be one of {', '.join(spectrum_names())}; got "
-                         f"{spectrum!r}")
+    one_of("--spectrum", spectrum, spectrum_names())
     if not 1 <= seeds <= MAX_SEEDS:
         raise ValueError(f"--seeds: must be 1 ... {MAX_SEEDS}, got {seeds!r}")
     run_length = parse_quantity("--length", length, TRACK_LENGTH_UNITS, None)
@@ -233,9 +232,7 @@ def random_response_command(
     from ..analysis.quasilinear.random import random_response
     from ..track import spectrum_names
 
-    if spectrum not in spectrum_names():
-        raise ValueError(f"--spectrum: must be one of {', '.join(spectrum_names())}; got "
-                         f"{spectrum!r}")
+    one_of("--spectrum", spectrum, spectrum_names())
     values = parse_speeds("--speeds", speeds)
     for v in values:
         check_speed("--speeds", float(v))

@@ -16,6 +16,7 @@ from rich.console import Console
 from rich.table import Table
 
 from .. import limits
+from .._checks import one_of
 from ..io.units import KMH, TIME_UNITS, parse_length, parse_quantity, parse_speed, parse_speeds
 from ..records import write_csv
 from .app import app
@@ -160,9 +161,7 @@ def simulate(
     if spectrum is not None:
         from ..track import TrackIrregularity, spectrum_names
 
-        if spectrum not in spectrum_names():
-            raise ValueError(f"--spectrum: must be one of {', '.join(spectrum_names())}; got "
-                             f"{spectrum!r}")
+        one_of("--spectrum", spectrum, spectrum_names())
         irregular = TrackIrregularity.from_spectrum(spectrum, v * duration + 100.0,
                                                     1 if seed is None else seed)
     dt_out = _time("--dt", dt)
