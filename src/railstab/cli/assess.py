@@ -18,6 +18,7 @@ from .common import (
     SPEED_HELP,
     CantOpt,
     ClearanceOpt,
+    ComponentsOpt,
     JsonOpt,
     ModelArg,
     RadiusOpt,
@@ -26,6 +27,7 @@ from .common import (
     echo_json,
     load_model,
     only_with,
+    track_components,
 )
 from .outputs import FIGURE, JSON, check_outputs
 from .progress import bar
@@ -66,6 +68,7 @@ def assess(
     spectrum: Annotated[str, typer.Option(
         help="Track irregularity spectrum: erri-low, erri-high, fra-1 ... fra-6.")]
     = "erri-high",
+    components: ComponentsOpt = None,
     seeds: Annotated[int, typer.Option(help="Number of realisations (seeds 1 ... N).")] = 10,
     length: Annotated[str, typer.Option(
         help="Assessed length of track per run, with its unit (after a 100 m lead-in).")]
@@ -100,6 +103,7 @@ def assess(
         raise ValueError("--speed or --speeds: give exactly one")
     only_with("--nonlinear", nonlinear, speeds is not None, "with --speeds")
     one_of("--spectrum", spectrum, spectrum_names())
+    applied = track_components(components)
     if not 1 <= seeds <= MAX_SEEDS:
         raise ValueError(f"--seeds: must be 1 ... {MAX_SEEDS}, got {seeds!r}")
     run_length = parse_quantity("--length", length, TRACK_LENGTH_UNITS, None)
@@ -128,10 +132,11 @@ def assess(
 
         if speed is not None:
             records = assess_on_irregular_track(vehicle, float(values[0]), spectrum, seed_list,
-                                                run_length, curve, progress=tick)
+                                                run_length, curve, progress=tick,
+                                                components=applied)
         else:
             records = speed_sweep(vehicle, [float(v) for v in values], spectrum, seed_list,
-                                  run_length, curve, progress=tick)
+                                  run_length, curve, progress=tick, components=applied)
     failed_runs = [r for r in records if r.get("status") != "OK"]
     if output:
         from ..records import atomic_open

@@ -17,6 +17,27 @@ ModelArg = Annotated[str, typer.Argument(help=MODEL_HELP)]
 SetOpt = Annotated[list[str] | None, typer.Option(
     "--set", help="Override a parameter: KEY=VALUE (dotted path, SI units). Repeatable. A "
                   "whole section (contact, springs ...) cannot be replaced: set its keys.")]
+ComponentsOpt = Annotated[str | None, typer.Option(
+    "--components", help="The irregular track's components applied, comma-separated "
+                         "(default alignment,gauge,cross_level).")]
+
+
+def track_components(text: str | None) -> tuple[str, ...] | None:
+    """The components of ``--components`` (None: all the track's applied ones);
+    ``ValueError`` naming the option and a bad name."""
+    if text is None:
+        return None
+    from ..track.realisation import check_components
+
+    try:
+        names = check_components(text)
+    except ValueError as exc:
+        raise ValueError(f"--{exc}") from None
+    if not names:
+        raise ValueError(f"--components: give at least one component, got {text!r}")
+    return names
+
+
 ClearanceOpt = Annotated[str | None, typer.Option(
     help="Flange clearance of conical wheels, with its unit, e.g. 5mm (sets "
          "contact.flange_clearance; refused on real profiles, where it does nothing).")]

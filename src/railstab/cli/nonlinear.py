@@ -24,6 +24,7 @@ from .common import (
     SPEED_HELP,
     CantOpt,
     ClearanceOpt,
+    ComponentsOpt,
     JsonOpt,
     ModelArg,
     RadiusOpt,
@@ -34,6 +35,7 @@ from .common import (
     echo_json,
     load_model,
     only_with,
+    track_components,
 )
 from .outputs import CSV, FIGURE, check_outputs
 from .progress import bar
@@ -128,12 +130,13 @@ def simulate(
         "--track", help="Irregular track from a CSV (distance_m and alignment_mm or "
                         "alignment_left/right, gauge, cross_level columns with units; "
                         "railstab track-irregularity writes one). Its alignment displaces "
-                        "the rails.")] = None,
+                        "the rails, its gauge and cross-level act in the contact.")] = None,
     spectrum: Annotated[str | None, typer.Option(
         help="Irregular track from a spectrum instead: erri-low, erri-high, fra-1 ... fra-6 "
              "(a realisation as long as the run).")] = None,
     seed: Annotated[int | None, typer.Option(help="With --spectrum: its seed (default 1).")]
     = None,
+    components: ComponentsOpt = None,
     set_: SetOpt = None,
     clearance: ClearanceOpt = None,
     json_: JsonOpt = False,
@@ -151,6 +154,9 @@ def simulate(
     if track is not None and spectrum is not None:
         raise ValueError("--track and --spectrum: give one of them (a file or a spectrum)")
     only_with("--seed", seed is not None, spectrum is not None, "with --spectrum")
+    only_with("--components", components is not None, track is not None or spectrum is not None,
+              "with --track or --spectrum")
+    applied = track_components(components)
     irregular = None
     if track is not None:
         from ..track import read_track_csv
@@ -196,7 +202,7 @@ def simulate(
     with bar("simulate", seconds=True) as progress:
         task = progress.add_task("simulate", total=duration)
         sim = run(vehicle, v, duration, pert, dt_out=dt_out, rtol=rtol, curve=curve,
-                  track=irregular,
+                  track=irregular, components=applied,
                   progress=lambda done, total: progress.update(task, completed=done))
     if output:
         from ..analysis.nonlinear.irregular import iter_run_rows, run_row_fields

@@ -28,6 +28,7 @@ D1 (3-25 m) and D2 (25-70 m) of EN 13848-1:2019 (track geometry quality, charact
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -68,6 +69,28 @@ def interp_uniform(s0, step, values, s):
     i = min(int(math.floor(u)), n - 2)
     d = values[i + 1] - values[i]
     return values[i] + (u - i) * d, d / step
+
+
+#: the components that time integration applies (the lateral model: the vertical level is
+#: not used): the alignment shifts the rails, the gauge and the cross-level reach the contact
+APPLIED_COMPONENTS = ("alignment", "gauge", "cross_level")
+
+
+def check_components(components: object) -> tuple[str, ...]:
+    """``components`` (names, or one comma-separated string) as a tuple of names of
+    :data:`APPLIED_COMPONENTS`; ``ValueError`` naming the field and the bad value."""
+    if isinstance(components, str):
+        components = [c.strip() for c in components.split(",") if c.strip()]
+    try:
+        names = tuple(components)  # type: ignore[arg-type]
+    except TypeError:
+        raise ValueError(f"components: a list of {', '.join(APPLIED_COMPONENTS)} expected, "
+                         f"got {components!r}") from None
+    for name in names:
+        if name not in APPLIED_COMPONENTS:
+            raise ValueError(f"components: {name!r} is not one of "
+                             f"{', '.join(APPLIED_COMPONENTS)}")
+    return names
 
 
 def check_band(band: object) -> tuple[float, float]:
@@ -237,6 +260,24 @@ class TrackIrregularity:
     def arrays(self, name: str = "alignment") -> tuple[float, float, np.ndarray]:
         """``(s0, step, values)`` of a component, for :func:`interp_uniform` in compiled code."""
         return float(self.distance[0]), self.step, np.ascontiguousarray(self.component(name))
+
+    def applied_arrays(self) -> dict[str, tuple[float, float, np.ndarray]]:
+        """:meth:`arrays` of every component time integration applies
+        (:data:`APPLIED_COMPONENTS`), by name: the keywords of
+        ``railstab.vehicle.rhs.rhs_parameters``."""
+        return {name: self.arrays(name) for name in APPLIED_COMPONENTS}
+
+    def with_components(self, components: object) -> TrackIrregularity:
+        """This record with only ``components`` (a subset of :data:`APPLIED_COMPONENTS`)
+        applied: the other lateral components zero (the vertical level kept: the lateral
+        model does not use it). ``ValueError`` names a component that is not applied."""
+        names = check_components(components)
+        zeroed = {name: np.zeros_like(self.component(name)) for name in APPLIED_COMPONENTS
+                  if name not in names}
+        if not zeroed:
+            return self
+        source = {**self.source, "components": list(names)}
+        return dataclasses.replace(self, source=source, **zeroed)
 
     # ---------------------------------------------------------------- analysis
 

@@ -47,6 +47,7 @@ from __future__ import annotations
 from collections.abc import Callable
 
 import numpy as np
+from scipy.interpolate import CubicHermiteSpline
 
 from ..vehicle.elements.base import NonlinearElement, same_law
 from ..vehicle.irregularity import rail_shift
@@ -64,10 +65,16 @@ class ReferenceRHS:
         [m/s].
     irregularity_amplitude, irregularity_wavelength : float
         A single full-sine lateral track irregularity [m], [m] (as in the compiled path).
+    track : TrackIrregularity, optional
+        Irregular track (:class:`railstab.track.TrackIrregularity`): its alignment shifts
+        the rails, its gauge deviation and cross-level reach the elements against the track
+        whose ``forces`` face takes them (``track_inputs``: the contact, the flange), each
+        sampled by :func:`hermite_samples` under each wheelset.
     """
 
     def __init__(self, model: VehicleModel, speed: float, irregularity_amplitude: float = 0.0,
-                 irregularity_wavelength: float = 20.0) -> None:
+                 irregularity_wavelength: float = 20.0, track=None) -> None:
+        self.track = track
         self.model = model
         self.n = model.n_dof
         self.n_states = model.n_states
@@ -109,7 +116,18 @@ class ReferenceRHS:
 
     def rail_shift(self, t: float) -> tuple[np.ndarray, np.ndarray]:
         """Lateral rail position [m] and its rate [m/s] under each wheelset at time ``t`` [s]."""
-        return rail_shift(self.lags, self.speed, t, self.irr_a, self.irr_l)
+        shift, rate = rail_shift(self.lags, self.speed, t, self.irr_a, self.irr_l)
+        if self.track is not None:
+            y, slope = self.track_component("alignment", t)
+            shift, rate = shift + y, rate + self.speed * slope
+        return shift, rate
+
+    def track_component(self, name: str, t: float) -> tuple[np.ndarray, np.ndarray]:
+        """Value [m] and slope [-] of the track's component ``name`` under each wheelset at
+        time ``t`` [s]."""
+        tr = self.track
+        s = self.speed * float(t) - np.asarray(self.lags, dtype=float)
+        return hermite_samples(float(tr.distance[0]), tr.step, tr.component(name), s)
 
     def element_forces(self, t: float, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Generalized forces ``-Σ Tᵀ f`` of the nonlinear elements [N, N m] and the rates of
@@ -117,12 +135,21 @@ class ReferenceRHS:
         n = self.n
         q, qd = x[:n], x[n:2 * n]
         shift, rate = self.rail_shift(t)
+        gauge = cross = None
+        if self.track is not None:
+            gauge = self.track_component("gauge", t)[0]
+            cross = self.track_component("cross_level", t)[0]
         force = np.zeros(n)
         zd = np.zeros(x.size)
         for law, t_el, rails, wheelsets, states in self.batches:
             u = t_el @ q - rails * shift[wheelsets][:, None]
             ud = t_el @ qd - rails * rate[wheelsets][:, None]
-            f, z_dot = law.forces(u, ud, x[states], self.speed)
+            if gauge is not None and getattr(law, "track_inputs", False) \
+                    and law.track_wheelset is not None:
+                f, z_dot = law.forces(u, ud, x[states], self.speed,
+                                      track=(gauge[wheelsets], cross[wheelsets]))
+            else:
+                f, z_dot = law.forces(u, ud, x[states], self.speed)
             force -= np.einsum("pmn,pm->n", t_el, f)
             zd[states] = z_dot
         return force, zd[2 * n:]
@@ -138,8 +165,27 @@ class ReferenceRHS:
         return np.concatenate((qd, self.minv @ force, zd))
 
 
+def hermite_samples(s0: float, ds: float, y: np.ndarray, s: np.ndarray
+                    ) -> tuple[np.ndarray, np.ndarray]:
+    """Value and slope d/ds of samples ``y`` [m] (from ``s0`` in steps ``ds`` [m]) at
+    distances ``s`` [m]: the cubic Hermite interpolant with the central-difference (Catmull-
+    Rom) slopes, zero samples taken beyond both ends and zero outside ``[s0, s0 + (n-1) ds)``
+    (``scipy.interpolate.CubicHermiteSpline``: written apart from the compiled
+    ``sampled_alignment``)."""
+    y = np.asarray(y, dtype=float)
+    padded = np.concatenate(([0.0], y, [0.0]))
+    slopes = 0.5 * (padded[2:] - padded[:-2]) / ds
+    grid = s0 + ds * np.arange(y.size)
+    spline = CubicHermiteSpline(grid, y, slopes, extrapolate=False)
+    s = np.asarray(s, dtype=float)
+    inside = (s >= grid[0]) & (s < grid[-1])
+    value = np.where(inside, np.nan_to_num(spline(s)), 0.0)
+    slope = np.where(inside, np.nan_to_num(spline(s, 1)), 0.0)
+    return value, slope
+
+
 def reference_rhs(model: VehicleModel, speed: float, irregularity_amplitude: float = 0.0,
-                  irregularity_wavelength: float = 20.0) -> Callable[[float, np.ndarray],
-                                                                      np.ndarray]:
+                  irregularity_wavelength: float = 20.0, track=None
+                  ) -> Callable[[float, np.ndarray], np.ndarray]:
     """The plain-NumPy ``f(t, x)`` of ``model`` at ``speed`` [m/s] (see :class:`ReferenceRHS`)."""
-    return ReferenceRHS(model, speed, irregularity_amplitude, irregularity_wavelength)
+    return ReferenceRHS(model, speed, irregularity_amplitude, irregularity_wavelength, track)

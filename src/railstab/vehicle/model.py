@@ -122,8 +122,10 @@ class VehicleModel:
                        curve: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
                        ) -> np.ndarray:
         """Exact force (n_t, m) of one element (its ``forces`` face) over states ``x``
-        (n_t, n_states) at ``speed`` [m/s]; ``rail`` = (displacement [m], rate [m/s]) of the
-        rail under each wheelset (n_t, n_wheelsets), for elements against the track; in a
+        (n_t, n_states) at ``speed`` [m/s]; ``rail`` = (displacement [m], rate [m/s][, gauge
+        deviation [m], cross-level [m]]) of the rail under each wheelset (n_t, n_wheelsets),
+        for elements against the track (the last two to those taking them,
+        ``track_inputs``); in a
         curve, ``curve`` = (geometric poses (n_t, n), their rates (n_t, n), the track's yaw
         rate under each wheelset (n_t, n_wheelsets)) (``railstab.vehicle.rhs.curve_history``).
         """
@@ -132,6 +134,11 @@ class VehicleModel:
         x = np.atleast_2d(np.asarray(x, dtype=float))
         u, u_dot = x[:, :n] @ el.coordinates.T, x[:, n:2 * n] @ el.coordinates.T
         k = el.track_wheelset
+        if rail is not None and len(rail) > 2 and k is not None \
+                and getattr(el, "track_inputs", False):
+            track = (rail[2][:, k], rail[3][:, k])
+        else:
+            track = None
         if rail is not None and k is not None:
             column = el.coordinates[:, self.wheelsets[k].i_y]
             u = u - rail[0][:, k:k + 1] * column
@@ -142,6 +149,8 @@ class VehicleModel:
             elif self.joins_two_bodies(el):
                 u = u + curve[0] @ el.coordinates.T
                 u_dot = u_dot + curve[1] @ el.coordinates.T
+        if track is not None:
+            return el.forces(u, u_dot, x[:, self.state_slice(el)], speed, track=track)[0]
         return el.forces(u, u_dot, x[:, self.state_slice(el)], speed)[0]
 
     def guiding_forces(self, x: np.ndarray, speed: float,

@@ -64,7 +64,8 @@ class TrackParameters(NamedTuple):
     nonlinear elements between two bodies; ``yaw_rail`` (E, M) the column of T at the yaw
     DOF of an element's track wheelset. ``align_*``: a sampled lateral alignment of the track
     (distance of the first sample ``align_s0``, step ``align_ds`` [m], samples ``align_y``
-    [m]; none when empty)."""
+    [m]; none when empty); on the same grid the gauge deviation ``gauge_y`` [m, + wider] and
+    the cross-level ``cross_y`` [m, left rail above the right] (none when empty)."""
 
     curved: bool
     s_b: np.ndarray
@@ -83,6 +84,8 @@ class TrackParameters(NamedTuple):
     align_s0: float
     align_ds: float
     align_y: np.ndarray
+    gauge_y: np.ndarray
+    cross_y: np.ndarray
 
 
 class ElementGroup(NamedTuple):
@@ -146,19 +149,33 @@ def _apply_group_compiled(params, u, u_dot, z, speed, f, z_dot):
 
 @njit(cache=True, inline="always")
 def group_forces(g, cols, vals, rail, track, x, shift, rate, speed, n, force, dxdt, geo,
-                 yaw_rail, q_geo, q_geo_rate, yaw_rate):
+                 yaw_rail, q_geo, q_geo_rate, yaw_rate, rails):
     """Add the generalized forces ``-Tᵀ f`` of one group to ``force`` and write its state
     rates into ``dxdt``. In a curve (``geo`` not empty) the elements between two bodies see
     the bodies' geometric poses ``q_geo`` (rates ``q_geo_rate``) added to their coordinates,
     and the elements against the track the track's yaw rate ``yaw_rate`` (per wheelset)
-    added to their wheelset's yaw rate."""
+    added to their wheelset's yaw rate. The coordinates ``u`` (k, m + 2) carry two more
+    columns, the gauge deviation [m] and the cross-level [m] under an element's track
+    wheelset (``rails`` (4, n_ws): gauge, its rate, cross-level, its rate; zero for the
+    elements not against the track), which the kernels of the contact and the flange read;
+    ``u'`` carries their rates."""
     k, m, s, first = g.count, g.m, g.n_states, g.start
     w = cols.shape[2]
-    work = np.empty((3, k, m))  # one allocation: u, u', f
+    work = np.empty((3, k, m + 2))  # one allocation: u, u', f
     u, ud, f = work[0], work[1], work[2]
     for i in range(k):
         e = first + i
         tw = track[e]
+        if tw >= 0:
+            u[i, m] = rails[0, tw]
+            ud[i, m] = rails[1, tw]
+            u[i, m + 1] = rails[2, tw]
+            ud[i, m + 1] = rails[3, tw]
+        else:
+            u[i, m] = 0.0
+            ud[i, m] = 0.0
+            u[i, m + 1] = 0.0
+            ud[i, m + 1] = 0.0
         for r in range(m):
             a = 0.0
             b = 0.0
@@ -215,8 +232,8 @@ def vehicle_rhs(t, x, p, dxdt):
             acc -= stiff[i, j] * x[j] + damp[i, j] * x[n + j]
         force[i] = acc
     n_ws = lag.shape[0]
-    shift = np.empty(n_ws)
-    rate = np.empty(n_ws)
+    track_rows = np.zeros((6, n_ws))  # one allocation: shift, rate, the rails' four rows
+    shift, rate, rails = track_rows[0], track_rows[1], track_rows[2:]
     tp = mp.path
     for w in range(n_ws):
         yr, slope = irregularity(mp.irregularity_amplitude, mp.irregularity_wavelength,
@@ -227,6 +244,14 @@ def vehicle_rhs(t, x, p, dxdt):
             slope += sa
         shift[w] = yr
         rate[w] = speed * slope
+        if tp.gauge_y.shape[0] > 0:
+            gv, gs = sampled_alignment(tp.align_s0, tp.align_ds, tp.gauge_y, speed * t - lag[w])
+            rails[0, w] = gv
+            rails[1, w] = speed * gs
+        if tp.cross_y.shape[0] > 0:
+            cv, cs = sampled_alignment(tp.align_s0, tp.align_ds, tp.cross_y, speed * t - lag[w])
+            rails[2, w] = cv
+            rails[3, w] = speed * cs
     q_geo = np.zeros(n)
     q_geo_rate = np.zeros(n)
     track_acc = np.zeros(n)
@@ -241,7 +266,7 @@ def vehicle_rhs(t, x, p, dxdt):
             force[i] += acc
     for g in literal_unroll(p.groups):
         group_forces(g, cols, vals, rail, track, x, shift, rate, speed, n, force, dxdt, tp.geo,
-                     tp.yaw_rail, q_geo, q_geo_rate, yaw_rate)
+                     tp.yaw_rail, q_geo, q_geo_rate, yaw_rate, rails)
     for i in range(n):
         dxdt[i] = x[n + i]
         acc = 0.0
@@ -354,12 +379,15 @@ def coordinate_arrays(model: VehicleModel) -> tuple[np.ndarray, ...]:
 
 def rhs_parameters(model: VehicleModel, speed: float, irregularity_amplitude: float = 0.0,
                    irregularity_wavelength: float = 20.0, curve: Curve | None = None,
-                   alignment: tuple[float, float, np.ndarray] | None = None
+                   alignment: tuple[float, float, np.ndarray] | None = None,
+                   gauge: tuple[float, float, np.ndarray] | None = None,
+                   cross_level: tuple[float, float, np.ndarray] | None = None
                    ) -> RhsParameters:
     """The parameters of :func:`vehicle_rhs` for ``model`` at ``speed`` [m/s]; the optional
     irregularity's amplitude and wavelength [m], the optional ``curve``
     (:class:`railstab.track.curve.Curve`, distances from the leading wheelset's position at
-    t = 0) and a sampled lateral ``alignment`` ``(s0, ds, samples)`` [m]. The element types
+    t = 0), a sampled lateral ``alignment``, ``gauge`` deviation and ``cross_level``, each
+    ``(s0, ds, samples)`` [m] on one grid (:func:`track_parameters`). The element types
     present in the model each form one group (their elements are consecutive in model
     order)."""
     groups = []
@@ -379,28 +407,56 @@ def rhs_parameters(model: VehicleModel, speed: float, irregularity_amplitude: fl
     mp = ModelParameters(np.linalg.inv(model.mass), model.stiffness.copy(),
                          model.damping.copy(), float(speed), model.wheelset_lags,
                          float(irregularity_amplitude), float(irregularity_wavelength),
-                         cols, vals, rail, track, track_parameters(model, curve, alignment))
+                         cols, vals, rail, track,
+                         track_parameters(model, curve, alignment, gauge, cross_level))
     return RhsParameters(mp, tuple(groups))
 
 
+def sampled_components(alignment: tuple[float, float, np.ndarray] | None = None,
+                       gauge: tuple[float, float, np.ndarray] | None = None,
+                       cross_level: tuple[float, float, np.ndarray] | None = None
+                       ) -> tuple[float, float, np.ndarray, np.ndarray, np.ndarray]:
+    """``(s0, ds, alignment, gauge, cross_level)`` of the components given as ``(s0, ds,
+    samples)`` [m] (None, or samples all zero: an empty array, the component absent); every
+    component present must be on one grid (``ValueError`` otherwise)."""
+    grid: tuple[float, float] | None = None
+    out = []
+    for name, comp in (("alignment", alignment), ("gauge", gauge),
+                       ("cross_level", cross_level)):
+        if comp is None:
+            out.append(np.zeros(0))
+            continue
+        values = np.ascontiguousarray(comp[2], dtype=float)
+        here = (float(comp[0]), float(comp[1]))
+        if grid is None:
+            grid = here
+        elif here != grid:
+            raise ValueError(f"{name}: samples from {here[0]:g} m in steps of {here[1]:g} m, "
+                             f"not on the grid of the other components ({grid[0]:g}, "
+                             f"{grid[1]:g}) m")
+        # a component without a non-zero sample is absent: the straight track's exact path
+        out.append(values if name == "alignment" or np.any(values != 0.0) else np.zeros(0))
+    s0, ds = grid if grid is not None else (0.0, 1.0)
+    return s0, ds, out[0], out[1], out[2]
+
+
 def track_parameters(model: VehicleModel, curve: Curve | None = None,
-                     alignment: tuple[float, float, np.ndarray] | None = None
+                     alignment: tuple[float, float, np.ndarray] | None = None,
+                     gauge: tuple[float, float, np.ndarray] | None = None,
+                     cross_level: tuple[float, float, np.ndarray] | None = None
                      ) -> TrackParameters:
     """:class:`TrackParameters` of ``model`` on ``curve`` (None or straight: the straight
-    track's empty arrays) with a sampled ``alignment`` ``(s0, ds, samples)`` [m]."""
+    track's empty arrays) with a sampled ``alignment``, ``gauge`` and ``cross_level``
+    ``(s0, ds, samples)`` [m] (:func:`sampled_components`)."""
     n, n_el = model.n_dof, len(model.elements)
-    if alignment is None:
-        s0, ds, ya = 0.0, 1.0, np.zeros(0)
-    else:
-        s0, ds, ya = float(alignment[0]), float(alignment[1]), \
-            np.ascontiguousarray(alignment[2], dtype=float)
+    s0, ds, ya, yg, yc = sampled_components(alignment, gauge, cross_level)
     curved = curve is not None and not curve.is_straight
     lay = layout_arrays(curve if curved else None)
     if not curved:
         empty_i = np.zeros(0, dtype=np.int64)
         return TrackParameters(False, lay.s, lay.kappa, lay.cant, lay.k1, lay.k2, 0.0,
                                np.zeros(0), empty_i, empty_i, np.zeros((n, n)),
-                               np.zeros((n, n)), empty_i, np.zeros((n_el, 1)), s0, ds, ya)
+                               np.zeros((n, n)), empty_i, np.zeros((n_el, 1)), s0, ds, ya, yg, yc)
     stations = model.body_stations()
     lead = max(w.x for w in model.wheelsets)
     offset = np.array([x - lead for _, x, _, _ in stations])
@@ -416,4 +472,4 @@ def track_parameters(model: VehicleModel, curve: Curve | None = None,
     kb, cb = model.between_bodies
     return TrackParameters(True, lay.s, lay.kappa, lay.cant, lay.k1, lay.k2,
                            float(model.params["gravity"]), offset, i_y, i_psi, kb, cb, geo,
-                           yaw_rail, s0, ds, ya)
+                           yaw_rail, s0, ds, ya, yg, yc)

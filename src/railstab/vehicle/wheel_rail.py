@@ -91,6 +91,8 @@ C_R = 15  # and of the right wheel at 15..18
 # (0 where the table has none: then N = Q / cos γ)
 NF_L, NF_R = 19, 20
 N_DATA = 21
+#: the columns of the right wheel (looked up at its own rail's displacement on a gauge deviation)
+_RIGHT_COLUMNS = (R_R, G_R, YC_R, A1_R, B1_R, C_R, C_R + 1, C_R + 2, C_R + 3, NF_R)
 
 # layout of the kernel's output vector
 OUT_FY, OUT_MZ = 0, 1
@@ -221,7 +223,7 @@ def free_spin(law_id, r, xi0, eta, phi, normal, a, b, coef, mu, shear_modulus, o
 def wheelset_contact_kernel(y, psi, vy, vpsi, speed, data, y_min, dy, q_left, q_right, r0,
                             law_id, mu, shear_modulus, opts, spin_on, gravity_on, out,
                             spin_moment_on=True, cosine_creepage=False, spin_mode=SPIN_FIXED,
-                            torque=0.0, spin_state=0.0):
+                            torque=0.0, spin_state=0.0, gauge=0.0, rail_roll=0.0):
     """Contact forces on one wheelset; fills ``out`` (layout ``OUT_*``) [N, N m, -, 1/m].
 
     Parameters are SI: y [m], psi [rad], vy [m/s], vpsi [rad/s], speed [m/s], wheel loads
@@ -233,10 +235,26 @@ def wheelset_contact_kernel(y, psi, vy, vpsi, speed, data, y_min, dy, q_left, q_
     ``SPIN_DYNAMIC`` (β = ``spin_state``, the wheelset's state); ``out[OUT_SPIN]`` is β and
     ``out[OUT_ROLLING_MOMENT]`` is Σ r F_x [N m]. A free spin that does not converge (a torque
     beyond adhesion) sets ``out[OUT_SPIN]`` to NaN.
+
+    Irregular track: a ``gauge`` deviation g [m] (+ wider; the left rail at +g/2, the right
+    at -g/2) looks the left wheel's quantities up at ``y - g/2`` and the right wheel's at
+    ``y + g/2`` (the wheelset roll: the mean of the two lookups, first order in g as the
+    roll is odd in y on symmetric profiles); a ``rail_roll`` φ_c [rad] of the rail plane
+    (cross-level c / (2 b0)) tilts the normal loads, a lateral force ``-(Q_L + Q_R) φ_c``
+    (first order). Both zero: the ideal track's path, unchanged.
     """
     row = np.empty(N_DATA)
-    out[OUT_OUTSIDE] = _row(data, y_min, dy, y, row)
-    roll = row[ROLL]
+    if gauge == 0.0:
+        out[OUT_OUTSIDE] = _row(data, y_min, dy, y, row)
+        roll = row[ROLL]
+    else:
+        right = np.empty(N_DATA)
+        out_left = _row(data, y_min, dy, y - 0.5 * gauge, row)
+        out_right = _row(data, y_min, dy, y + 0.5 * gauge, right)
+        out[OUT_OUTSIDE] = max(out_left, out_right)
+        roll = 0.5 * (row[ROLL] + right[ROLL])
+        for k in _RIGHT_COLUMNS:
+            row[k] = right[k]
     # the per-wheel quantities in one allocation (rows are views): this is the hot path
     work = np.empty((13, 2))
     rr, xi0, eta, phi, normal, a, b = work[0], work[1], work[2], work[3], work[4], work[5], \
@@ -296,6 +314,8 @@ def wheelset_contact_kernel(y, psi, vy, vpsi, speed, data, y_min, dy, q_left, q_
         out[OUT_FX_L + base] = fx[side]
         out[OUT_FY_L + base] = fe[side]
         out[OUT_MZ_L + base] = m_phi
+    if rail_roll != 0.0:
+        fy_total -= (q_left + q_right) * rail_roll
     out[OUT_FY] = fy_total
     out[OUT_MZ] = mz_total
     out[OUT_SPIN] = beta
@@ -306,16 +326,19 @@ def wheelset_contact_kernel(y, psi, vy, vpsi, speed, data, y_min, dy, q_left, q_
 def wheelset_contact_many(y, psi, vy, vpsi, speed, data, y_min, dy, q_left, q_right, r0,
                           law_id, mu, shear_modulus, opts, spin_on, gravity_on,
                           spin_moment_on=True, cosine_creepage=False, spin_mode=SPIN_FIXED,
-                          torque=0.0):
+                          torque=0.0, gauge=None, rail_roll=None):
     """Vectorised :func:`wheelset_contact_kernel` over arrays of states; returns (n, N_OUT)
-    (``spin_mode`` fixed or free)."""
+    (``spin_mode`` fixed or free); ``gauge`` [m] and ``rail_roll`` [rad] arrays of the
+    states' length (None: zero)."""
     n = y.shape[0]
     result = np.empty((n, N_OUT))
     for i in range(n):
+        g = 0.0 if gauge is None else gauge[i]
+        c = 0.0 if rail_roll is None else rail_roll[i]
         wheelset_contact_kernel(y[i], psi[i], vy[i], vpsi[i], speed, data, y_min, dy, q_left,
                                 q_right, r0, law_id, mu, shear_modulus, opts, spin_on,
                                 gravity_on, result[i], spin_moment_on, cosine_creepage,
-                                spin_mode, torque)
+                                spin_mode, torque, 0.0, g, c)
     return result
 
 
@@ -508,23 +531,41 @@ class WheelRailContact:
         return self.table.y_min, self.table.y_min + (n - 1) * self.table.dy
 
     # ---------------------------------------------------------------- forces face
+    @property
+    def half_spacing(self) -> float:
+        """b0 [m]: half the lateral distance between the centred wheelset's contact points
+        (the table's y_c at y = 0), the lever of a cross-level's rail-plane roll."""
+        grid = np.arange(self.data.shape[0])
+        centre = -self.table.y_min / self.table.dy
+        return 0.5 * float(np.interp(centre, grid, self.data[:, YC_L])
+                           - np.interp(centre, grid, self.data[:, YC_R]))
+
     def forces(self, y, psi, vy, vpsi, speed: float, wheel_loads: tuple[float, float],
-               torque: float = 0.0) -> np.ndarray:
+               torque: float = 0.0, gauge=None, cross_level=None) -> np.ndarray:
         """Exact contact quantities for arrays of wheelset states; shape (n, N_OUT).
 
         Columns: ``OUT_FY`` lateral force [N], ``OUT_MZ`` yaw moment [N m] on the wheelset,
         creepages, normal loads and creep forces per wheel, the spin perturbation β and the
         rolling moment Σ r F_x (see the ``OUT_*`` constants). ``torque`` [N m] is the axle
-        torque of a free spin (:attr:`quasi_static_spin_mode`).
+        torque of a free spin (:attr:`quasi_static_spin_mode`). ``gauge`` deviation and
+        ``cross_level`` [m] of the track under the wheelset at each state (None: zero; see
+        :func:`wheelset_contact_kernel`).
         """
         arrays = [np.atleast_1d(np.asarray(v, dtype=float)) for v in (y, psi, vy, vpsi)]
         arrays = np.broadcast_arrays(*arrays)
+        n = arrays[0].size
+        extra = [None if v is None else np.ascontiguousarray(
+            np.broadcast_to(np.asarray(v, dtype=float).ravel(), (n,)))
+            for v in (gauge, cross_level)]
+        if extra[1] is not None:
+            extra[1] = extra[1] / (2.0 * self.half_spacing)
         return wheelset_contact_many(
             *[np.ascontiguousarray(a) for a in arrays], float(speed), self.data,
             self.table.y_min, self.table.dy, float(wheel_loads[0]), float(wheel_loads[1]),
             self.rolling_radius, self.law_id, self.friction, self.shear_modulus, self.options,
             self.spin, 1.0 if self.gravitational_stiffness else 0.0, self.spin_moment,
             self.lateral_creepage == "cosine", self.quasi_static_spin_mode, float(torque),
+            extra[0], extra[1],
         )
 
     # ---------------------------------------------------------------- taylor face

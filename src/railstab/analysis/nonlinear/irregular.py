@@ -105,7 +105,7 @@ def accelerations(sim: Simulation) -> np.ndarray:
     track = sim.track
     params = rhs_parameters(model, sim.speed, sim.perturbation.irregularity_amplitude,
                             sim.perturbation.irregularity_wavelength, curve=sim.curve,
-                            alignment=None if track is None else track.arrays())
+                            **({} if track is None else track.applied_arrays()))
     out = np.empty((sim.t.size, n))
     dx = np.empty(sim.x.shape[1])
     for i in range(sim.t.size):
@@ -250,10 +250,14 @@ def assess_run(sim: Simulation, skip: float = LEAD_IN) -> StabilityAssessment:
 
 
 def run_on_track(model: VehicleModel, speed: float, track, length: float | None = None,
-                 curve=None, dt_out: float = 0.002, rtol: float = 1e-6) -> Simulation:
+                 curve=None, dt_out: float = 0.002, rtol: float = 1e-6,
+                 components=None) -> Simulation:
     """One run from rest over ``length`` [m] (default the track record's) at ``speed``
     [m/s] on ``track`` (a :class:`railstab.track.TrackIrregularity`), optionally in a
-    ``curve`` (from its curving equilibrium)."""
+    ``curve`` (from its curving equilibrium), applying the track's ``components`` (default
+    alignment, gauge and cross-level: :meth:`TrackIrregularity.with_components`)."""
+    if components is not None:
+        track = track.with_components(components)
     run_length = track.length if length is None else float(length)
     if curve is not None and not curve.is_straight:
         eq = curving_equilibrium(model, curve, speed)
@@ -265,9 +269,9 @@ def run_on_track(model: VehicleModel, speed: float, track, length: float | None 
 
 
 def _assess_seed(model: VehicleModel, speed: float, spectrum: str, seed: int, length: float,
-                 curve) -> dict[str, Any]:
+                 curve, components=None) -> dict[str, Any]:
     track = TrackIrregularity.from_spectrum(spectrum, length + LEAD_IN, seed)
-    sim = run_on_track(model, speed, track, length + LEAD_IN, curve)
+    sim = run_on_track(model, speed, track, length + LEAD_IN, curve, components=components)
     record: dict[str, Any] = {"seed": int(seed), "speed_ms": float(speed),
                               "status": sim.status, "n_rhs": int(sim.n_rhs)}
     if sim.status != "OK":
@@ -284,12 +288,14 @@ def _assess_seed(model: VehicleModel, speed: float, spectrum: str, seed: int, le
 
 def assess_on_irregular_track(model: VehicleModel, speed: float, spectrum: str,
                               seeds: list[int], length: float, curve=None, executor=None,
-                              progress=None) -> list[dict[str, Any]]:
+                              progress=None, components=None) -> list[dict[str, Any]]:
     """Runs at ``speed`` [m/s] over ``length`` [m] (after a lead-in of :data:`LEAD_IN`) of
     one realisation of ``spectrum`` per seed, in parallel on ``executor`` (default the shared
-    process pool), each assessed by :func:`assess_run`; one JSON-ready record per seed."""
+    process pool), each assessed by :func:`assess_run`; one JSON-ready record per seed.
+    ``components``: the track's components applied (:func:`run_on_track`)."""
     ex = executor or default_executor()
-    arguments = [(model, float(speed), spectrum, int(s), float(length), curve) for s in seeds]
+    arguments = [(model, float(speed), spectrum, int(s), float(length), curve, components)
+                 for s in seeds]
     return submit_all(ex, _assess_seed, arguments, progress)
 
 
@@ -312,12 +318,12 @@ def first_exceedance(records: list[dict[str, Any]]) -> dict[str, float | None]:
 
 
 def speed_sweep(model: VehicleModel, speeds: list[float], spectrum: str, seeds: list[int],
-                length: float, curve=None, executor=None, progress=None
+                length: float, curve=None, executor=None, progress=None, components=None
                 ) -> list[dict[str, Any]]:
     """:func:`assess_on_irregular_track` at every speed of ``speeds`` [m/s] (every
-    (speed, seed) pair submitted at once)."""
+    (speed, seed) pair submitted at once); ``components`` as :func:`run_on_track`."""
     ex = executor or default_executor()
-    arguments = [(model, float(v), spectrum, int(s), float(length), curve)
+    arguments = [(model, float(v), spectrum, int(s), float(length), curve, components)
                  for v in speeds for s in seeds]
     if not math.isfinite(sum(speeds)):
         raise ValueError(f"speeds: must be finite, got {speeds!r}")

@@ -160,18 +160,20 @@ def table_half_width(model: VehicleModel) -> float:
 
 
 def _rail_shift(model: VehicleModel, speed: float, t: np.ndarray, pert: Perturbation,
-                track: Any = None) -> tuple[np.ndarray, np.ndarray]:
+                track: Any = None) -> tuple[np.ndarray, ...]:
     """Lateral rail displacement [m] and its rate [m/s] under each wheelset, (n_t, n_ws): the
     single sine of the perturbation and the alignment of an irregular ``track``
-    (:class:`railstab.track.TrackIrregularity`)."""
+    (:class:`railstab.track.TrackIrregularity`); with a track, then its gauge deviation and
+    cross-level [m] under each wheelset (n_t, n_ws), as the right-hand side samples them."""
     shift, rate = rail_shift(model.wheelset_lags, speed, t, pert.irregularity_amplitude,
                              pert.irregularity_wavelength)
-    if track is not None:
-        s = speed * np.asarray(t, dtype=float)[..., None] - model.wheelset_lags
-        y, slope = alignment_history(*track.arrays(), np.ascontiguousarray(s))
-        shift = shift + y
-        rate = rate + speed * slope
-    return shift, rate
+    if track is None:
+        return shift, rate
+    s = np.ascontiguousarray(speed * np.asarray(t, dtype=float)[..., None] - model.wheelset_lags)
+    y, slope = alignment_history(*track.arrays(), s)
+    gauge = alignment_history(*track.arrays("gauge"), s)[0]
+    cross = alignment_history(*track.arrays("cross_level"), s)[0]
+    return shift + y, rate + speed * slope, gauge, cross
 
 
 @dataclass(frozen=True)
@@ -199,7 +201,8 @@ class Simulation:
         The curve the run went through (None: straight track); coordinates are relative to
         the track under each body.
     track : TrackIrregularity or None
-        The irregular track of the run (its lateral alignment displaces the rails).
+        The irregular track of the run (its alignment displaces the rails, its gauge and
+        cross-level act in the contact), with the components the run applied.
     """
 
     model: VehicleModel
@@ -260,12 +263,16 @@ class Simulation:
         ``railstab.vehicle.wheel_rail.OUT_*``), relative to the (irregular) track."""
         w = self.model.wheelsets[wheelset]
         n = self.model.n_dof
-        shift, rate = _rail_shift(self.model, self.speed, self.t, self.perturbation, self.track)
+        rails = _rail_shift(self.model, self.speed, self.t, self.perturbation, self.track)
+        shift, rate = rails[0], rails[1]
+        gauge, cross = (rails[2][:, wheelset], rails[3][:, wheelset]) if len(rails) > 2 \
+            else (None, None)
         terms = self.curve_terms
         yaw_rate = self.x[:, n + w.i_psi] + (0.0 if terms is None else terms[2][:, wheelset])
         return self.model.contact.forces(self.x[:, w.i_y] - shift[:, wheelset], self.x[:, w.i_psi],
                                          self.x[:, n + w.i_y] - rate[:, wheelset],
-                                         yaw_rate, self.speed, w.wheel_loads, w.axle_torque)
+                                         yaw_rate, self.speed, w.wheel_loads, w.axle_torque,
+                                         gauge, cross)
 
     def element_forces(self, name: str) -> np.ndarray:
         """Exact force of the nonlinear element ``name`` at every sample (n_t, m) [N, N m]
@@ -350,7 +357,8 @@ def simulate(model: VehicleModel, speed: float, duration: float = 10.0,
              method: str = "dopri5", step: float | None = None, max_steps: int | None = None,
              criterion: HuntingCriterion | None = None,
              progress: Callable[[float, float], None] | None = None,
-             curve: Curve | None = None, track: Any = None) -> Simulation:
+             curve: Curve | None = None, track: Any = None,
+             components: Any = None) -> Simulation:
     """Integrate the nonlinear model at constant ``speed`` [m/s] for ``duration`` [s].
 
     Parameters
@@ -389,9 +397,13 @@ def simulate(model: VehicleModel, speed: float, duration: float = 10.0,
     track : TrackIrregularity, optional
         Irregular track (:class:`railstab.track.TrackIrregularity`, from a spectrum or a
         measured file): its lateral alignment displaces the rails under each wheelset in
-        turn, the leading wheelset at distance ``V t`` of the record (zero outside it). Its
-        gauge and cross-level are not applied (the lateral model's contact geometry is that
-        of the nominal gauge).
+        turn, the leading wheelset at distance ``V t`` of the record (zero outside it); its
+        gauge deviation moves each rail by ±g/2 in the contact (each wheel's geometry at its
+        own rail) and the flange clearance; its cross-level rolls the rail plane by
+        c / (2 b0), tilting the normal loads (first order; docs/track.md).
+    components : sequence of str, optional
+        The track's components applied (default all of ``alignment``, ``gauge``,
+        ``cross_level``; :meth:`TrackIrregularity.with_components`).
 
     Returns
     -------
@@ -452,12 +464,15 @@ def simulate(model: VehicleModel, speed: float, duration: float = 10.0,
         if np.abs(state0[ws]).max() >= half_width:
             raise ValueError(f"x0: a wheelset at {np.abs(state0[ws]).max():.6g} m is beyond "
                              f"the contact table (|y| < {half_width:.6g} m)")
+    if track is not None and components is not None:
+        track = track.with_components(components)
     bound = np.full(n_states(model), 1e3)
     for i in ws:
         bound[i] = half_width + pert.irregularity_amplitude + TABLE_MARGIN + (
-            0.0 if track is None else float(np.max(np.abs(track.component("alignment")))))
+            0.0 if track is None else float(np.max(np.abs(track.component("alignment")))
+                                            + 0.5 * np.max(np.abs(track.component("gauge")))))
     params = rhs_parameters(model, v, pert.irregularity_amplitude, pert.irregularity_wavelength,
-                            curve=curve, alignment=None if track is None else track.arrays())
+                            curve=curve, **({} if track is None else track.applied_arrays()))
     result: IntegrationResult = integrate(vehicle_rhs, params, state0, t_end, dt_out=dt_out,
                                           method=method, rtol=rtol, atol=atol, step=step,
                                           max_steps=max_steps, divergence_bound=bound,

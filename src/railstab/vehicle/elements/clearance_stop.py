@@ -33,6 +33,8 @@ from .base import (
     TaylorFace,
     point_coordinates,
     point_fields,
+    samples,
+    stateless,
 )
 from .scalar import (
     CLEARANCE_FIELD,
@@ -50,13 +52,32 @@ class ClearanceParams(NamedTuple):
 
 @njit(cache=True)
 def clearance_kernel(p, u, u_dot, z, speed, f, z_dot):
-    """Dead-zone forces of a group: ``f = k (|u| - c) sign u`` beyond the clearance."""
+    """Dead-zone forces of a group: ``f = k (|u| - c) sign u`` beyond the clearance. A stop
+    against the track (the flange) on a gauge deviation g [m] (the coordinate after u, given
+    by the right-hand side's ``group_forces``; 0 for a stop between bodies) meets the left
+    rail at u = c + g/2 and the right one at u = -(c + g/2)."""
+    on_track = u.shape[1] >= 2
     for i in range(u.shape[0]):
         e = p.scalars[i]
         x = u[i, 0]
-        s = 1.0 if x >= 0.0 else -1.0
-        ax = abs(x)
-        f[i, 0] = 0.0 if ax <= e.clearance else s * e.stiffness * (ax - e.clearance)
+        g = u[i, 1] if on_track else 0.0
+        if g == 0.0:
+            s = 1.0 if x >= 0.0 else -1.0
+            ax = abs(x)
+            f[i, 0] = 0.0 if ax <= e.clearance else s * e.stiffness * (ax - e.clearance)
+        else:
+            f[i, 0] = gauge_flange(x, g, e.clearance, e.stiffness)
+
+
+@njit(cache=True)
+def gauge_flange(x, gauge, clearance, stiffness):
+    """Force [N] of the two flanges at displacement ``x`` [m] relative to the track centre
+    on a gauge deviation ``gauge`` [m]: each wheel's flange against its own rail, at
+    ``x - g/2`` (left) and ``x + g/2`` (right), with ``clearance`` [m] and ``stiffness``
+    [N/m]."""
+    half = 0.5 * gauge
+    return (stiffness * max(x - half - clearance, 0.0)
+            + stiffness * min(x + half + clearance, 0.0))
 
 
 def dead_zone_describing_function(stiffness: float, clearance: float, amplitude: float
@@ -139,6 +160,21 @@ class ClearanceStop(DisplacementLaw, NonlinearElement):
     def law(self, u: np.ndarray) -> np.ndarray:
         """f(u) [N] at displacements u [m] (NumPy)."""
         return np.copysign(self.stiffness * np.maximum(np.abs(u) - self.clearance, 0.0), u)
+
+    #: the ``forces`` face takes the track's gauge (``track=``, a stop against the rail)
+    track_inputs = True
+
+    def forces(self, u, u_dot, z, speed, track=None):
+        """The NumPy face; ``track`` = (gauge deviation [m], cross-level [m]) at each sample
+        (a flange against the rail, None: nominal gauge): each flange against its own rail,
+        the left one engaged beyond u = c + g/2 and the right one below -(c + g/2)."""
+        x = samples(u, 1)
+        if track is None or not np.any(np.asarray(track[0]) != 0.0):
+            return self.law(x), stateless(x)
+        half = 0.5 * np.asarray(track[0], dtype=float).reshape(-1, 1)
+        k, c = self.stiffness, self.clearance
+        f = k * np.maximum(x - half - c, 0.0) + k * np.minimum(x + half + c, 0.0)
+        return f, stateless(x)
 
     def taylor(self) -> TaylorFace:
         return TaylorFace.of(self.stiffness if self.clearance == 0.0 else 0.0)

@@ -96,23 +96,30 @@ class ContactParams(NamedTuple):
     spin_mode: int = 0
     torque: float = 0.0
     spin_gain: float = 0.0
+    half_spacing: float = 1.0
 
 
 @njit(cache=True)
 def contact_kernel(p, u, u_dot, z, speed, f, z_dot):
     """Contact forces of a group of wheelsets: f = -(F_y, M_z) of ``wheelset_contact_kernel``;
     with a dynamic spin, the spin perturbation β = z and its rate
-    ``β' = (r0 / (I_y V)) (T - Σ r F_x)`` (``spin_gain`` = r0 / I_y)."""
+    ``β' = (r0 / (I_y V)) (T - Σ r F_x)`` (``spin_gain`` = r0 / I_y). Coordinates beyond
+    (y, ψ), when given (the right-hand side's ``group_forces``): the gauge deviation g [m]
+    and the cross-level c [m] of the track under the wheelset (rail-plane roll
+    c / (2 b0), b0 = ``half_spacing``)."""
     out = np.empty(N_OUT)
+    on_track = u.shape[1] >= 4
     for i in range(u.shape[0]):
         e = p.scalars[i]
         dynamic = e.spin_mode == SPIN_DYNAMIC
         beta = z[i, 0] if dynamic else 0.0
+        gauge = u[i, 2] if on_track else 0.0
+        rail_roll = u[i, 3] / (2.0 * e.half_spacing) if on_track else 0.0
         wheelset_contact_kernel(u[i, 0], u[i, 1], u_dot[i, 0], u_dot[i, 1], speed, p.data[i],
                                 e.y_min, e.dy, e.q_left, e.q_right, e.rolling_radius, e.law_id,
                                 e.friction, e.shear_modulus, p.options[i], e.spin, e.gravity,
                                 out, e.spin_moment, e.cosine_creepage, e.spin_mode, e.torque,
-                                beta)
+                                beta, gauge, rail_roll)
         f[i, 0] = -out[OUT_FY]
         f[i, 1] = -out[OUT_MZ]
         if dynamic:
@@ -240,13 +247,35 @@ class WheelsetContact(NonlinearElement):
                 and c[k] != 0.0]
 
     # -------------------------------------------------------------- faces
-    def forces(self, u, u_dot, z, speed):
+    #: the ``forces`` face takes the track's gauge and cross-level (``track=``)
+    track_inputs = True
+
+    def forces(self, u, u_dot, z, speed, track=None):
+        """The NumPy face; ``track`` = (gauge deviation [m], cross-level [m]) under the
+        wheelset at each sample (P,) arrays, or None (ideal track): each wheel's row of the
+        table at its own rail's displacement ``y ∓ g/2``, the roll their mean, and the
+        rail-plane roll ``c / (2 b0)`` tilting the loads (``-(Q_L + Q_R) c / (2 b0)``
+        laterally)."""
         x, v = samples(u, 2), samples(u_dot, 2)
         sf = self.surface
         tab, r0 = numpy_table(sf, float(self.wheel_loads[0]), float(self.wheel_loads[1]))
-        rows = table_rows(tab, sf.table.y_min, sf.table.dy, x[:, 0])
-        s = _SIDES
         q = np.asarray(self.wheel_loads, dtype=float)
+        cross = None
+        if track is None or not np.any(np.asarray(track[0]) != 0.0):
+            rows = table_rows(tab, sf.table.y_min, sf.table.dy, x[:, 0])
+        else:
+            g = np.broadcast_to(np.asarray(track[0], dtype=float).ravel(), x[:, 0].shape)
+            left = table_rows(tab, sf.table.y_min, sf.table.dy, x[:, 0] - 0.5 * g)
+            right = table_rows(tab, sf.table.y_min, sf.table.dy, x[:, 0] + 0.5 * g)
+            rows = np.stack((left[:, 0], right[:, 1]), axis=1)
+            rows[..., 3] = 0.5 * (left[..., 3] + right[..., 3])
+        if track is not None and np.any(np.asarray(track[1]) != 0.0):
+            b0 = 0.5 * (tab[:, 0, 2] - tab[:, 1, 2])
+            centre = -sf.table.y_min / sf.table.dy
+            half = float(np.interp(centre, np.arange(b0.size), b0))
+            cross = np.broadcast_to(np.asarray(track[1], dtype=float).ravel(),
+                                    x[:, 0].shape) / (2.0 * half)
+        s = _SIDES
         r, gam, yc, roll = rows[..., 0], rows[..., 1], rows[..., 2], rows[..., 3]
         cg, sg = np.cos(gam), np.sin(gam)
         factor = rows[..., 10]
@@ -280,6 +309,8 @@ class WheelsetContact(NonlinearElement):
         gravity = 1.0 if sf.gravitational_stiffness else 0.0
         f = np.empty((n, 2))
         f[:, 0] = -(-s * normal * sg * gravity + fe * cg).sum(axis=1)
+        if cross is not None:
+            f[:, 0] += q.sum() * cross
         f[:, 1] = -(-yc * fx + mp * cg).sum(axis=1)
         if mode != SPIN_DYNAMIC:
             return f, np.zeros((n, 0))
@@ -381,7 +412,7 @@ class WheelsetContact(NonlinearElement):
                              float(sf.shear_modulus), sf.options, bool(sf.spin),
                              1.0 if sf.gravitational_stiffness else 0.0, bool(sf.spin_moment),
                              sf.lateral_creepage == "cosine", int(sf.spin_mode),
-                             float(self.axle_torque), float(gain))
+                             float(self.axle_torque), float(gain), float(sf.half_spacing))
 
 
 def with_spin_state(element: WheelsetContact, face: HarmonicFace) -> HarmonicFace:
