@@ -135,10 +135,9 @@ def test_constant_cross_level_settles_on_the_static_offset():
 def test_compiled_equals_numpy_rhs_with_gauge_and_cross_level(name):
     model = load(name)
     speed = 50.0
-    track = TrackIrregularity.from_spectrum("erri-high", 80.0, 3)
-    # a realisation's gauge is mm-sized: scale it to reach the flange on bogie6
-    track = TrackIrregularity(track.distance, track.alignment, 3.0 * track.gauge,
-                              3.0 * track.cross_level, track.vertical)
+    # FRA class 6 (the ERRI spectra have no gauge): gauge and cross-level of ~7 mm peak
+    track = TrackIrregularity.from_spectrum("fra-6", 80.0, 3)
+    assert np.abs(track.gauge).max() > 3e-3 and np.abs(track.cross_level).max() > 3e-3
     f = reference_rhs(model, speed, track=track)
     p = rhs_parameters(model, speed, **track.applied_arrays())
     rng = np.random.default_rng(11)
@@ -155,10 +154,12 @@ def test_compiled_equals_numpy_rhs_with_gauge_and_cross_level(name):
         got = np.empty_like(x)
         vehicle_rhs(t, x, p, got)
         np.testing.assert_allclose(got, expected, rtol=0, atol=1e-11 * np.abs(expected).max())
-        # the gauge and cross-level are there: without them the right-hand side differs
-        other = np.empty_like(x)
-        vehicle_rhs(t, x, rhs_parameters(model, speed, alignment=track.arrays()), other)
-        assert np.max(np.abs(other - got)) > 1e-6 * np.abs(got).max()
+        # the gauge and the cross-level each act: without either the right-hand side differs
+        for drop in ("gauge", "cross_level"):
+            arrays = {k: v for k, v in track.applied_arrays().items() if k != drop}
+            other = np.empty_like(x)
+            vehicle_rhs(t, x, rhs_parameters(model, speed, **arrays), other)
+            assert np.max(np.abs(other - got)) > 1e-6 * np.abs(got).max()
 
 
 def test_zero_gauge_and_cross_level_are_bit_for_bit_the_alignment_only_run():
@@ -178,7 +179,8 @@ def test_zero_gauge_and_cross_level_are_bit_for_bit_the_alignment_only_run():
     assert np.array_equal(np.asarray(a.t), np.asarray(b.t))
 
 
-def test_cli_gauge_changes_the_guiding_forces_and_bad_components_exit_2(cli, tmp_path):
+def test_cli_components_change_the_guiding_forces_and_bad_components_exit_2(cli, tmp_path):
+    # erri-high has no gauge (docs/track.md): the difference is its cross-level's
     base = ["simulate", "coach", "--speed", "160km/h", "--spectrum", "erri-high", "--seed",
             "1", "--time", "2"]
     sum_y = {}

@@ -12,7 +12,9 @@ right-hand side loops over the groups of every registered type — a group may b
 that every model has parameters of the same numba type — and dispatches each to its type's
 kernel at compile time (:func:`apply_group`). An optional single lateral track irregularity
 (:mod:`railstab.vehicle.irregularity`) shifts the rail under each wheelset in turn: elements
-with a ``track_wheelset`` (the contact, the flange) see their coordinates relative to it.
+with a ``track_wheelset`` (the contact, the flange) see their coordinates relative to it. A
+sampled track (:class:`TrackParameters`) adds its alignment to that shift and gives those
+elements its gauge deviation and cross-level as two more coordinates (docs/track.md).
 """
 
 from __future__ import annotations
