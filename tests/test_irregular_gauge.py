@@ -199,3 +199,19 @@ def test_cli_components_change_the_guiding_forces_and_bad_components_exit_2(cli,
     assert code == 2
     lines = [ln for ln in err.strip().splitlines() if ln.strip()]
     assert len(lines) == 1 and "--components" in lines[0] and "'level'" in lines[0]
+
+
+def test_wheel_forces_carry_the_guiding_force_on_gauge_and_cross_level():
+    # ΣY from the elements' exact forces (contact and flange, each at its own rail) equals
+    # Y_left + Y_right of the wheel forces, with each wheel's γ at y ∓ g/2 and its share of
+    # the tilted loads; the flange part goes on the wheel it pushes
+    from railstab.analysis.nonlinear.irregular import run_on_track, track_quantities
+
+    model = load("bogie6")
+    track = TrackIrregularity.from_spectrum("fra-6", 200.0, 5)
+    sim = run_on_track(model, 30.0, track, 150.0)
+    assert sim.status == "OK"
+    tq = track_quantities(sim)
+    np.testing.assert_allclose(tq.Y.sum(axis=2), tq.sum_y, rtol=1e-9, atol=1e-6)
+    gauge, cross = sim.rail_gauge_and_cross_level()
+    assert np.abs(gauge).max() > 1e-3 and np.abs(cross).max() > 1e-3

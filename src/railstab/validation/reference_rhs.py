@@ -144,10 +144,11 @@ class ReferenceRHS:
         for law, t_el, rails, wheelsets, states in self.batches:
             u = t_el @ q - rails * shift[wheelsets][:, None]
             ud = t_el @ qd - rails * rate[wheelsets][:, None]
-            if gauge is not None and getattr(law, "track_inputs", False) \
-                    and law.track_wheelset is not None:
+            if gauge is not None and getattr(law, "track_inputs", False):
+                on = np.any(rails != 0.0, axis=1)  # the batch's members against the track
                 f, z_dot = law.forces(u, ud, x[states], self.speed,
-                                      track=(gauge[wheelsets], cross[wheelsets]))
+                                      track=(np.where(on, gauge[wheelsets], 0.0),
+                                             np.where(on, cross[wheelsets], 0.0)))
             else:
                 f, z_dot = law.forces(u, ud, x[states], self.speed)
             force -= np.einsum("pmn,pm->n", t_el, f)

@@ -23,21 +23,35 @@ import numpy as np
 from .wheel_rail import G_L, G_R, OUT_FY_L, OUT_FY_R, OUT_N_L, OUT_N_R, WheelRailContact
 
 
-def wheel_forces(surface: WheelRailContact, y_relative: np.ndarray, out: np.ndarray
+def wheel_forces(surface: WheelRailContact, y_relative: np.ndarray, out: np.ndarray,
+                 gauge: np.ndarray | None = None, cross_level: np.ndarray | None = None,
+                 wheel_loads: tuple[float, float] | None = None
                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """``(Y, Q, γ)``, each (n, 2) (left, right) [N, N, rad], of a wheelset at lateral
     displacements ``y_relative`` (n,) [m] relative to its rails, from the contact outputs
-    ``out`` (n, N_OUT) of :meth:`WheelRailContact.forces` at the same states."""
+    ``out`` (n, N_OUT) of :meth:`WheelRailContact.forces` at the same states. On irregular
+    track, the ``gauge`` deviation (n,) [m] (each wheel's γ at its own rail, y ∓ g/2) and the
+    ``cross_level`` (n,) [m] with the static ``wheel_loads`` [N]: each wheel's share
+    ``-Q_i c / (2 b0)`` of the tilted normal loads in Y (as the contact's lateral force)."""
     y_rel = np.atleast_1d(np.asarray(y_relative, dtype=float))
     out = np.atleast_2d(out)
-    rows = surface.rows(np.clip(y_rel, *surface.y_range))
-    gam = np.stack((rows[:, G_L], rows[:, G_R]), axis=1)
+    if gauge is None:
+        rows = surface.rows(np.clip(y_rel, *surface.y_range))
+        gam = np.stack((rows[:, G_L], rows[:, G_R]), axis=1)
+    else:
+        half = 0.5 * np.broadcast_to(np.asarray(gauge, dtype=float), y_rel.shape)
+        left = surface.rows(np.clip(y_rel - half, *surface.y_range))
+        right = surface.rows(np.clip(y_rel + half, *surface.y_range))
+        gam = np.stack((left[:, G_L], right[:, G_R]), axis=1)
     normal = np.stack((out[:, OUT_N_L], out[:, OUT_N_R]), axis=1)
     lateral = np.stack((out[:, OUT_FY_L], out[:, OUT_FY_R]), axis=1)
     sigma = np.array([1.0, -1.0])
     g_on = 1.0 if surface.gravitational_stiffness else 0.0
     y = -sigma * normal * np.sin(gam) * g_on + lateral * np.cos(gam)
     q = normal * np.cos(gam) + sigma * lateral * np.sin(gam)
+    if cross_level is not None and wheel_loads is not None:
+        tilt = np.asarray(cross_level, dtype=float).reshape(-1, 1) / (2.0 * surface.half_spacing)
+        y = y - np.asarray(wheel_loads, dtype=float) * tilt
     return y, q, gam
 
 

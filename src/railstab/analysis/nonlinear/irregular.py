@@ -146,11 +146,14 @@ def track_quantities(sim: Simulation) -> TrackQuantities:
     """The EN 14363 quantities of a run (:class:`TrackQuantities`)."""
     model = sim.model
     shift = sim.rail_shift()
+    gauge, cross = sim.rail_gauge_and_cross_level()
     sum_y = sim.guiding_force_sum()
     ys, qs = [], []
     for k, w in enumerate(model.wheelsets):
         out = sim.contact_history(k)
-        y, q, _ = wheel_forces(model.contact, sim.x[:, w.i_y] - shift[:, k], out)
+        y, q, _ = wheel_forces(model.contact, sim.x[:, w.i_y] - shift[:, k], out,
+                               None if gauge is None else gauge[:, k],
+                               None if cross is None else cross[:, k], w.wheel_loads)
         ys.append(add_flange_force(y, sum_y[:, k]))
         qs.append(q)
     big_y, big_q = np.stack(ys, axis=1), np.stack(qs, axis=1)

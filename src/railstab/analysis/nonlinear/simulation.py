@@ -246,6 +246,13 @@ class Simulation:
         """Lateral displacement of the track under each wheelset (n_t, n_wheelsets) [m]."""
         return _rail_shift(self.model, self.speed, self.t, self.perturbation, self.track)[0]
 
+    def rail_gauge_and_cross_level(self) -> tuple[np.ndarray | None, np.ndarray | None]:
+        """Gauge deviation and cross-level of the track under each wheelset (n_t,
+        n_wheelsets) [m], as the run's right-hand side sampled them; (None, None) without an
+        irregular track."""
+        rails = _rail_shift(self.model, self.speed, self.t, self.perturbation, self.track)
+        return (rails[2], rails[3]) if len(rails) > 2 else (None, None)
+
     @cached_property
     def curve_terms(self) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
         """The curve's geometric poses, their rates and the track's yaw rate under each
