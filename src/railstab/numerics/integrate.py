@@ -38,6 +38,7 @@ from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
 from numba import config, njit
+from numba.core.caching import FunctionCache
 from numba.extending import is_jitted
 
 from railstab import _checks
@@ -119,7 +120,7 @@ def _cache_tag(rhs: Callable[..., None]) -> str | None:
     """A file-name-safe tag naming a disk-cached ``rhs`` (module, name, bytecode), else None."""
     py_func = getattr(rhs, "py_func", None)
     cache = getattr(rhs, "_cache", None)  # numba's NullCache unless @njit(cache=True)
-    if config.DISABLE_JIT or py_func is None or type(cache).__name__ != "FunctionCache":
+    if config.DISABLE_JIT or py_func is None or not isinstance(cache, FunctionCache):
         return None
     code = hashlib.sha256(py_func.__code__.co_code).hexdigest()[:12]
     name = f"{py_func.__module__}.{py_func.__qualname__}"

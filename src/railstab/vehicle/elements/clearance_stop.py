@@ -61,12 +61,7 @@ def clearance_kernel(p, u, u_dot, z, speed, f, z_dot):
         e = p.scalars[i]
         x = u[i, 0]
         g = u[i, 1] if on_track else 0.0
-        if g == 0.0:
-            s = 1.0 if x >= 0.0 else -1.0
-            ax = abs(x)
-            f[i, 0] = 0.0 if ax <= e.clearance else s * e.stiffness * (ax - e.clearance)
-        else:
-            f[i, 0] = gauge_flange(x, g, e.clearance, e.stiffness)
+        f[i, 0] = gauge_flange(x, g, e.clearance, e.stiffness)  # g = 0: the plain dead zone
 
 
 @njit(cache=True)

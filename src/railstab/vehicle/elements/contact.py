@@ -270,11 +270,8 @@ class WheelsetContact(NonlinearElement):
             rows = np.stack((left[:, 0], right[:, 1]), axis=1)
             rows[..., 3] = 0.5 * (left[..., 3] + right[..., 3])
         if track is not None and np.any(np.asarray(track[1]) != 0.0):
-            b0 = 0.5 * (tab[:, 0, 2] - tab[:, 1, 2])
-            centre = -sf.table.y_min / sf.table.dy
-            half = float(np.interp(centre, np.arange(b0.size), b0))
             cross = np.broadcast_to(np.asarray(track[1], dtype=float).ravel(),
-                                    x[:, 0].shape) / (2.0 * half)
+                                    x[:, 0].shape) / (2.0 * sf.half_spacing)
         s = _SIDES
         r, gam, yc, roll = rows[..., 0], rows[..., 1], rows[..., 2], rows[..., 3]
         cg, sg = np.cos(gam), np.sin(gam)
